@@ -1,0 +1,71 @@
+#pragma once
+// Load and save the thesis' XML formats. Every problem names file and line; unknown tags and
+// attributes are warnings, not silently dropped. Loading never throws on bad input.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "actionpool/proto/model.hpp"
+
+namespace actionpool::proto {
+
+struct Diagnostic {
+  enum class Severity { Warning, Error } severity = Severity::Error;
+  std::string file;  // as given to the loader ("<string>" for in-memory text)
+  int line = 0;      // 1-based; 0 when unknown
+  std::string message;
+  std::string str() const;  // "file:line: error: message"
+};
+
+struct Diagnostics {
+  std::vector<Diagnostic> items;
+  bool has_errors() const;
+  void warn(std::string file, int line, std::string message);
+  void error(std::string file, int line, std::string message);
+  std::string str() const;  // one diagnostic per line
+};
+
+template <class T>
+struct Loaded {
+  std::optional<T> value;   // set when there were no errors
+  Diagnostics diagnostics;
+  explicit operator bool() const { return value.has_value(); }
+};
+
+// Where Task files find the Action and EL files they name (the robot config's library folders).
+struct Library {
+  std::vector<std::filesystem::path> action_dirs;
+  std::vector<std::filesystem::path> el_dirs;
+  std::vector<std::filesystem::path> task_dirs;
+  std::vector<std::filesystem::path> worktask_dirs;
+  // The shipped library under <root>/tasks (actions/, els/, tasks/, worktasks/).
+  static Library shipped(const std::filesystem::path& repo_root);
+  // Resolve a bare file name against dirs; refuses absolute paths and "..".
+  std::optional<std::filesystem::path> find(const std::vector<std::filesystem::path>& dirs,
+                                            const std::string& filename) const;
+};
+
+// Parse from text (file_label names it in diagnostics) or from a file.
+Loaded<Task> parse_task(std::string_view xml, const std::string& file_label = "<string>");
+Loaded<Action> parse_action(std::string_view xml, const std::string& file_label = "<string>");
+Loaded<ElDef> parse_el(std::string_view xml, const std::string& file_label = "<string>");
+Loaded<Plan> parse_plan(std::string_view xml, const std::string& file_label = "<string>");
+
+Loaded<Task> load_task(const std::filesystem::path& file);
+Loaded<Action> load_action(const std::filesystem::path& file);
+Loaded<ElDef> load_el(const std::filesystem::path& file);
+Loaded<Plan> load_plan(const std::filesystem::path& file);
+
+// Fill TaskEntry::action of every entry from the library, and resolve EL files named by ADD
+// interactions (inline header stays as written). Problems are appended to diagnostics.
+void resolve(Task& task, const Library& library, Diagnostics& diagnostics);
+void resolve(Action& action, const Library& library, Diagnostics& diagnostics);
+
+// Save in the same formats (undefined ids written as empty attributes; our additions only when set).
+std::string save_task(const Task& task);
+std::string save_action(const Action& action);
+std::string save_el(const ElDef& el);
+std::string save_plan(const Plan& plan);
+
+}  // namespace actionpool::proto

@@ -1,0 +1,6 @@
+# services/: one folder per service (a library plus a thin main) and the shared runtime.
+foreach(svc engine worldmodel perception cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
+    add_subdirectory(${svc})
+  endif()
+endforeach()
