@@ -14,6 +14,13 @@ endif()
 # Creates library actionpool_<NAME> with alias actionpool::<NAME>, public headers in ./include.
 function(actionpool_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_SOURCES)  # headers only, so far
+    add_library(actionpool_${name} INTERFACE)
+    add_library(actionpool::${name} ALIAS actionpool_${name})
+    target_include_directories(actionpool_${name} INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+    target_link_libraries(actionpool_${name} INTERFACE ${ARG_PUBLIC_DEPS})
+    return()
+  endif()
   add_library(actionpool_${name} STATIC ${ARG_SOURCES})
   add_library(actionpool::${name} ALIAS actionpool_${name})
   target_include_directories(actionpool_${name} PUBLIC
