@@ -2,6 +2,7 @@
 // In-memory model of the thesis' XML formats: Task (Table 6.2, sampleTask of §6.2.1), Action and
 // Event Listener (Table 6.3, Appendix B) and aPlan (Table 6.4). Plain data; parsing and saving live
 // in xml.hpp, behaviour in the engine. Our additions are marked "(ours)" and are optional in files.
+// operator== compares every field, `line` and `source_file` included.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@ struct Block {
   double ui_pos_x = 0;
   double ui_pos_y = 0;
   std::string init_text, exe_text, end_text, error_text;
+  friend bool operator==(const Block&, const Block&) = default;
 };
 
 // A node of the aPlan graph: STARTSTATE, FINALSTATE, IF (category FlowControl), a uTask named
@@ -35,12 +37,14 @@ struct PlanNode {
   std::vector<Parameter> return_values;  // value: the plan variable that receives the result
   std::optional<Block> block;
   int line = 0;
+  friend bool operator==(const PlanNode&, const PlanNode&) = default;
 };
 
 // From/FromPos -> To/ToPos. Ordinary nodes leave by FromPos 3; IF leaves by 2 (true) or 3 (false).
 struct Connection {
   int from = 0, from_pos = 3, to = 0, to_pos = 1;
   int line = 0;
+  friend bool operator==(const Connection&, const Connection&) = default;
 };
 
 struct Plan {
@@ -49,6 +53,7 @@ struct Plan {
   std::optional<Block> block;
   std::vector<PlanNode> nodes;
   std::vector<Connection> connections;
+  friend bool operator==(const Plan&, const Plan&) = default;
 };
 
 // ---- Event Listener (Table 6.3) -------------------------------------------------------------
@@ -64,6 +69,7 @@ struct Response {
   std::optional<int> el_id;           // (ours) for removeEL
   std::optional<double> priority;     // (ours) for setPriority, or priority of what is added
   int line = 0;
+  friend bool operator==(const Response&, const Response&) = default;
 };
 
 enum class TriggerType { Above, Below };  // (ours) fire when the value crosses threshold upwards / downwards
@@ -80,6 +86,7 @@ struct ElDef {
   std::vector<Response> responses;
   std::string source_file;                 // file the definition came from, if any
   int line = 0;
+  friend bool operator==(const ElDef&, const ElDef&) = default;
 };
 
 // ADD or RM inside ELstart / ELfinal. IDs left empty are filled from the Action ("IDs will get
@@ -92,6 +99,7 @@ struct ElInteraction {
   std::string filename;           // EL file, when no inline ELheader is given
   std::optional<ElDef> header;    // inline definition
   int line = 0;
+  friend bool operator==(const ElInteraction&, const ElInteraction&) = default;
 };
 
 // ---- Action (Table 6.3, Appendix B) ---------------------------------------------------------
@@ -115,6 +123,7 @@ struct Action {
   Plan plan;
   std::string source_file;
   int line = 0;
+  friend bool operator==(const Action&, const Action&) = default;
 };
 
 // ---- Task (Table 6.2, sampleTask listing) ---------------------------------------------------
@@ -124,6 +133,7 @@ struct TargetRef {
   std::string name;         // optional variable name
   std::string description;
   int line = 0;
+  friend bool operator==(const TargetRef&, const TargetRef&) = default;
 };
 
 enum class RemoteKind { None, Unmonitored, Monitored, Mutual };  // (ours) `remote=` on an entry
@@ -140,6 +150,7 @@ struct TaskEntry {
   RemoteKind remote = RemoteKind::None; // (ours)
   std::optional<Action> action;         // resolved Action definition (filled by the loader)
   int line = 0;
+  friend bool operator==(const TaskEntry&, const TaskEntry&) = default;
 };
 
 struct Task {
@@ -154,6 +165,7 @@ struct Task {
   std::vector<TaskEntry> entries;
   std::string source_file;
   int line = 0;
+  friend bool operator==(const Task&, const Task&) = default;
 };
 
 }  // namespace actionpool::proto

@@ -52,6 +52,7 @@ struct Parameter {
   std::string value;  // raw text as written: a literal, or for uTask nodes possibly a variable name
   std::string description;
   int line = 0;       // source line, 0 if not from a file
+  friend bool operator==(const Parameter&, const Parameter&) = default;
 };
 
 using ValueMap = std::map<std::string, Value, std::less<>>;

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "actionpool/proto/model.hpp"
@@ -44,6 +46,9 @@ struct Library {
   // Resolve a bare file name against dirs; refuses absolute paths and "..".
   std::optional<std::filesystem::path> find(const std::vector<std::filesystem::path>& dirs,
                                             const std::string& filename) const;
+  // Why `filename` may not be looked up in a library folder (empty, absolute, "..", NUL), or
+  // nullopt when it may. find() refuses exactly these names.
+  static std::optional<std::string> refusal(std::string_view filename);
 };
 
 // Parse from text (file_label names it in diagnostics) or from a file.
@@ -57,10 +62,17 @@ Loaded<Action> load_action(const std::filesystem::path& file);
 Loaded<ElDef> load_el(const std::filesystem::path& file);
 Loaded<Plan> load_plan(const std::filesystem::path& file);
 
+// Any of the four formats, told apart by the root element (Task, Action, ELheader, Plan).
+using Document = std::variant<Task, Action, ElDef, Plan>;
+Loaded<Document> parse_document(std::string_view xml, const std::string& file_label = "<string>");
+Loaded<Document> load_document(const std::filesystem::path& file);
+
 // Fill TaskEntry::action of every entry from the library, and resolve EL files named by ADD
 // interactions (inline header stays as written). Problems are appended to diagnostics.
 void resolve(Task& task, const Library& library, Diagnostics& diagnostics);
 void resolve(Action& action, const Library& library, Diagnostics& diagnostics);
+// Check that the files an EL's responses name (addAction, addTask, addEL) exist in the library.
+void resolve(ElDef& el, const Library& library, Diagnostics& diagnostics);
 
 // Save in the same formats (undefined ids written as empty attributes; our additions only when set).
 std::string save_task(const Task& task);
