@@ -42,6 +42,7 @@ struct Image {
   double hfov = 0;                // horizontal field of view at this zoom [rad]
   double camera_height = 0;       // optical centre above the floor [m]
   Pose2 robot_pose;
+  Pose2 ptu_in_robot;             // mounting of the PTU's pan axis on the base (see camera_model.hpp)
 };
 
 class Localization {

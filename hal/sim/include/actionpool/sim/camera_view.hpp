@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "actionpool/hal/camera_model.hpp"
+
 namespace actionpool::sim {
 
 // A planar patch in world coordinates. Corners in texture order: texture (0,0) -> c[0],
@@ -33,14 +35,21 @@ struct CameraPose {
   double yaw = 0, pitch = 0;
 };
 
+// The shared pinhole model (hal/camera_model.hpp: axes, focal length, OpenCV pixel centres).
+hal::CameraModel camera_model(const CameraPose& pose, const CameraIntrinsics& k);
+
 // 3x4 projection matrix K [R | t] mapping world points to pixels.
 Eigen::Matrix<double, 3, 4> projection(const CameraPose& pose, const CameraIntrinsics& k);
 
-// Homography from a quad's texture pixels to image pixels (for tests and for stitching).
+// Homography from a quad's texture pixels to image pixels (for tests and for stitching), both in
+// OpenCV pixel-centre coordinates: the texture's outer edges (-0.5 .. w-0.5) lie on the quad's
+// edges, so cv::warpPerspective(texture, H) draws the quad.
 cv::Matx33d texture_to_image(const TexturedQuad& quad, const CameraPose& pose, const CameraIntrinsics& k);
 
 // Render quads front to back (painter's order by depth, nearest drawn last) over `background`
 // (floor/ceiling shading). Patches behind the camera are clipped. Returns CV_8UC3.
+// Each quad's polygon is clipped against the near plane and the image, then its texture (a pyramid
+// level that matches the on-screen scale) is warped and alpha-composited inside that polygon.
 cv::Mat render_view(const std::vector<TexturedQuad>& quads, const CameraPose& pose,
                     const CameraIntrinsics& k, const cv::Scalar& background = cv::Scalar(90, 90, 90));
 
