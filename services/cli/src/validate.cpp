@@ -1,0 +1,85 @@
+#include "actionpool/cli/validate.hpp"
+
+#include <set>
+#include <variant>
+
+#include "actionpool/cli/command.hpp"
+
+namespace actionpool::cli {
+
+namespace {
+
+const char* kind_name(const proto::Document& doc) {
+  switch (doc.index()) {
+    case 0: return "Task";
+    case 1: return "Action";
+    case 2: return "EL";
+    default: return "aPlan";
+  }
+}
+
+}  // namespace
+
+int validate_files(std::span<const std::filesystem::path> files, const proto::Library& library,
+                   std::ostream& out) {
+  std::set<std::string> printed;  // an Action named by several Tasks reports its problems once
+  std::size_t valid = 0, errors = 0, warnings = 0;
+  for (const std::filesystem::path& file : files) {
+    proto::Loaded<proto::Document> loaded = proto::load_document(file);
+    proto::Diagnostics diagnostics = std::move(loaded.diagnostics);
+    if (loaded) {
+      std::visit(
+          [&](auto& doc) {
+            using T = std::decay_t<decltype(doc)>;
+            if constexpr (!std::is_same_v<T, proto::Plan>) proto::resolve(doc, library, diagnostics);
+          },
+          *loaded.value);
+    }
+    for (const proto::Diagnostic& d : diagnostics.items) {
+      if (!printed.insert(d.str()).second) continue;
+      out << d.str() << '\n';
+      (d.severity == proto::Diagnostic::Severity::Error ? errors : warnings) += 1;
+    }
+    if (loaded && !diagnostics.has_errors()) {
+      ++valid;
+    } else if (loaded) {
+      out << file.string() << ": error: " << kind_name(*loaded.value)
+          << " is invalid: files it names are missing or invalid\n";
+    }
+  }
+  const std::size_t invalid = files.size() - valid;
+  out << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << valid
+      << " valid, " << invalid << " invalid (" << errors << (errors == 1 ? " error, " : " errors, ")
+      << warnings << (warnings == 1 ? " warning)" : " warnings)") << '\n';
+  return invalid == 0 ? kExitOk : kExitFailure;
+}
+
+std::optional<proto::Library> library_in(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir / "tasks" / "actions", ec)) return proto::Library::shipped(dir);
+  if (std::filesystem::is_directory(dir / "actions", ec)) {
+    proto::Library library;
+    library.action_dirs = {dir / "actions"};
+    library.el_dirs = {dir / "els"};
+    library.task_dirs = {dir / "tasks"};
+    library.worktask_dirs = {dir / "worktasks"};
+    return library;
+  }
+  return std::nullopt;
+}
+
+std::optional<proto::Library> find_library(const std::vector<std::filesystem::path>& starts) {
+  for (const std::filesystem::path& start : starts) {
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::absolute(start, ec);
+    if (ec) continue;
+    for (int depth = 0; depth < 64 && !dir.empty(); ++depth) {
+      if (std::filesystem::is_directory(dir / "tasks" / "actions", ec)) return proto::Library::shipped(dir);
+      if (dir == dir.parent_path()) break;
+      dir = dir.parent_path();
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace actionpool::cli
