@@ -3,7 +3,7 @@
 // ... used to obtain an obstacle-free path"). Visibility between two points for a disc-shaped
 // robot of radius r is "no wall segment closer than r to the line between them"; a uniform grid
 // makes that test cost a few cells instead of every wall, because selection asks it thousands of
-// times per re-selection (SPEC §9).
+// times per re-selection (SPEC §9). Immutable after construction, so safe to share across threads.
 #include <cstdint>
 #include <vector>
 
@@ -49,8 +49,6 @@ class LineMap {
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> cell_start_;  // CSR: walls of cell c are cell_walls_[start[c]..start[c+1])
   std::vector<std::uint32_t> cell_walls_;
-  mutable std::vector<std::uint32_t> stamp_;  // per-wall visit stamp, dedups walls across cells
-  mutable std::uint32_t query_ = 0;
 
   bool free_line_brute(Vec2 a, Vec2 b, double radius) const;
   template <class F>

@@ -1,0 +1,308 @@
+#include "actionpool/rtl/base_resource.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace actionpool::rtl {
+
+struct BaseResource::Run {
+  hal::Target target;
+  hal::ReserveDone done;
+  Vec2 goal;
+  bool has_theta = false;
+  double theta = 0;
+  double sx = 0.15, sy = 0.15, stheta = 0.1;
+  bool object = false;
+  Path path;
+  std::size_t waypoint = 1;
+  double started = 0, last_replan = 0, deadline = 0;
+  bool paused = false, over = false;
+  hal::EventLoop::TimerId timer = 0;
+  Avoidance avoidance;
+  Run(const AvoidanceParams& p, const DriveLimits& l) : avoidance(p, l) {}
+};
+
+class BaseReservation final : public hal::Reservation {
+ public:
+  BaseReservation(BaseResource& owner, std::weak_ptr<BaseResource::Run> run) : owner_(owner), run_(std::move(run)) {}
+  ~BaseReservation() override = default;
+  void cancel() override {
+    if (auto r = run_.lock()) {
+      r->done = nullptr;  // after cancel() the completion callback is never called
+      owner_.finish(r, std::nullopt);
+    }
+  }
+  void pause() override {
+    if (auto r = run_.lock()) {
+      r->paused = true;
+      owner_.driver_.set_velocity({});
+    }
+  }
+  void resume() override {
+    if (auto r = run_.lock()) r->paused = false;
+  }
+
+ private:
+  BaseResource& owner_;
+  std::weak_ptr<BaseResource::Run> run_;
+};
+
+std::size_t BaseResource::KeyHash::operator()(const Key& k) const {
+  std::uint64_t a, b;
+  std::memcpy(&a, &k.x, 8);
+  std::memcpy(&b, &k.y, 8);
+  return static_cast<std::size_t>(a * 0x9E3779B97F4A7C15ULL ^ (b + 0x632BE59BD9B4E019ULL + (a << 6) + (a >> 2)));
+}
+
+BaseResource::BaseResource(hal::EventLoop& loop, MotionDriver& driver, std::shared_ptr<const Planner> planner,
+                           BaseParams params, const hal::ObjectLocator* locator)
+    : loop_(loop), driver_(driver), planner_(std::move(planner)), params_(params), locator_(locator) {}
+
+BaseResource::~BaseResource() {
+  if (run_) {
+    loop_.cancel(run_->timer);
+    run_->over = true;
+  }
+}
+
+hal::ResourceState BaseResource::state() const {
+  const hal::PoseEstimate e = driver_.pose();
+  return {{e.pose.x, e.pose.y, e.pose.theta}, {e.covariance[0], e.covariance[4], e.covariance[8]}, e.stamp};
+}
+
+std::optional<Vec2> BaseResource::resolve(const hal::Target& t, double* theta, bool* has_theta) const {
+  *has_theta = false;
+  if (t.object_id && !t.is_self()) {
+    if (!locator_) return std::nullopt;
+    auto p = locator_->locate(*t.object_id);
+    if (!p) return std::nullopt;
+    return Vec2{p->x, p->y};
+  }
+  if (t.location.size() < 2) return std::nullopt;
+  if (t.location.size() >= 3) {
+    *theta = t.location[2];
+    *has_theta = t.sigma.size() < 3 || t.sigma[2] < M_PI;  // a sigma of pi or more: any heading
+  }
+  return Vec2{t.location[0], t.location[1]};
+}
+
+hal::Estimate BaseResource::to_estimate(const PathCost& c, double theta0, bool has_theta, double theta) const {
+  hal::Estimate e;
+  const bool holo = driver_.limits().holonomic;
+  double turn = 0;
+  if (holo) {  // turns while it drives: the slower of the two
+    turn = has_theta ? std::abs(wrap_angle(theta - theta0)) : 0.0;
+    e.time = std::max(c.length / params_.nominal_speed, turn / params_.turn_rate);
+  } else {
+    if (!c.degenerate) turn = std::abs(wrap_angle(c.first_heading - theta0)) + c.interior_turn;
+    if (has_theta) turn += std::abs(wrap_angle(theta - (c.degenerate ? theta0 : c.last_heading)));
+    e.time = c.length / params_.nominal_speed + turn / params_.turn_rate;
+  }
+  e.variance = params_.var_per_metre * c.length + params_.var_per_rad * turn;
+  return e;
+}
+
+const GoalNodes& BaseResource::goal_nodes(Vec2 goal) const {
+  const Key k{goal.x, goal.y};
+  auto it = goal_cache_.find(k);
+  if (it != goal_cache_.end()) return it->second;
+  if (goal_cache_.size() > 200000) goal_cache_.clear();  // bound memory; it refills on demand
+  return goal_cache_.emplace(k, planner_->visible_nodes(goal)).first->second;
+}
+
+void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<const hal::Target* const> targets,
+                                  std::span<hal::Estimate> out) const {
+  const Vec2 start{from.pose.size() > 0 ? from.pose[0] : 0.0, from.pose.size() > 1 ? from.pose[1] : 0.0};
+  const double theta0 = from.pose.size() > 2 ? from.pose[2] : 0.0;
+  std::optional<Planner::Search> search;  // one Dijkstra per selection, only if some line is blocked
+  std::lock_guard lock(cache_mu_);
+  const std::size_t n = std::min(targets.size(), out.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const hal::Target& t = *targets[i];
+    if (t.is_self()) {
+      out[i] = {};
+      continue;
+    }
+    double theta = 0;
+    bool has_theta = false;
+    const auto goal = resolve(t, &theta, &has_theta);
+    if (!goal) {
+      out[i] = {0, 0, false};
+      continue;
+    }
+    std::optional<PathCost> c;
+    if (planner_->free_line(start, *goal) || distance(start, *goal) < 1e-9) {
+      PathCost d;
+      d.direct = true;
+      d.length = distance(start, *goal);
+      d.degenerate = d.length < 1e-9;
+      d.first_heading = d.last_heading = std::atan2(goal->y - start.y, goal->x - start.x);
+      c = d;
+    } else {
+      if (!search) search = planner_->search_from(start);
+      c = planner_->cost(*search, *goal, goal_nodes(*goal));
+    }
+    if (!c) {
+      out[i] = {0, 0, false};
+      continue;
+    }
+    out[i] = to_estimate(*c, theta0, has_theta, theta);
+  }
+}
+
+hal::Estimate BaseResource::estimate(const hal::ResourceState& from, const hal::Target& target) const {
+  const hal::Target* one[1] = {&target};
+  hal::Estimate e;
+  estimate_batch(from, one, std::span<hal::Estimate>(&e, 1));
+  return e;
+}
+
+std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& target, hal::ReserveDone done) {
+  if (run_ && !run_->over) finish(run_, proto::Error{"base: superseded by a new reservation", proto::Severity::Fatal, "base"});
+  auto run = std::make_shared<Run>(params_.avoidance, driver_.limits());
+  run->target = target;
+  run->done = std::move(done);
+  run->object = target.object_id.has_value() && !target.is_self();
+  run->started = run->last_replan = loop_.now();
+  run_ = run;
+  auto fail_soon = [this, run](std::string msg) {
+    run->timer = loop_.post([this, run, msg] { finish(run, proto::Error{msg, proto::Severity::Fatal, "base"}); });
+  };
+  if (target.is_self()) {
+    run->timer = loop_.post([this, run] { finish(run, std::nullopt); });
+    return std::make_unique<BaseReservation>(*this, run);
+  }
+  const auto goal = resolve(target, &run->theta, &run->has_theta);
+  if (!goal) {
+    std::ostringstream m;
+    if (run->object) m << "base: object " << *target.object_id << " is not in the world model";
+    else m << "base: target needs location=\"x, y[, theta]\", got " << target.location.size() << " values";
+    fail_soon(m.str());
+    return std::make_unique<BaseReservation>(*this, run);
+  }
+  run->goal = *goal;
+  const double def = run->object ? params_.object_reach : params_.default_sigma_xy;
+  run->sx = target.sigma.size() > 0 ? target.sigma[0] : def;
+  run->sy = target.sigma.size() > 1 ? target.sigma[1] : run->sx;
+  run->stheta = target.sigma.size() > 2 ? target.sigma[2] : 0.1;
+  const hal::PoseEstimate pe = driver_.pose();
+  auto path = planner_->plan({pe.pose.x, pe.pose.y}, run->goal);
+  if (!path) {
+    std::ostringstream m;
+    m << "base: no path from (" << pe.pose.x << ", " << pe.pose.y << ") to (" << run->goal.x << ", " << run->goal.y
+      << ") on the roadmap";
+    fail_soon(m.str());
+    return std::make_unique<BaseReservation>(*this, run);
+  }
+  run->path = std::move(*path);
+  const hal::Estimate e = estimate(state(), target);
+  run->deadline = run->started + std::max(params_.timeout_min, params_.timeout_factor * e.time);
+  run->timer = loop_.post([this, run] { tick(run); });
+  return std::make_unique<BaseReservation>(*this, run);
+}
+
+void BaseResource::finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error) {
+  if (run->over) return;
+  run->over = true;
+  loop_.cancel(run->timer);
+  driver_.set_velocity({});
+  auto done = std::move(run->done);
+  run->done = nullptr;
+  if (done) done(std::move(error));
+}
+
+void BaseResource::tick(const std::shared_ptr<Run>& run) {
+  if (run->over) return;
+  const double now = loop_.now();
+  run->timer = loop_.call_at(now + params_.control_period, [this, run] { tick(run); });
+  if (run->paused) {
+    driver_.set_velocity({});
+    return;
+  }
+  const hal::PoseEstimate pe = driver_.pose();
+  const Vec2 p{pe.pose.x, pe.pose.y};
+  const double th = pe.pose.theta;
+  const DriveLimits lim = driver_.limits();
+
+  if (run->object) {  // follow a moving object: re-plan when it moved noticeably
+    auto o = locator_ ? locator_->locate(*run->target.object_id) : std::nullopt;
+    if (!o) return finish(run, proto::Error{"base: object " + std::to_string(*run->target.object_id) +
+                                                " disappeared from the world model", proto::Severity::Fatal, "base"});
+    const Vec2 g{o->x, o->y};
+    if (distance(g, run->goal) > 0.3) {
+      run->goal = g;
+      if (auto np = planner_->plan(p, g)) run->path = std::move(*np), run->waypoint = 1;
+    }
+  }
+  if (now > run->deadline) {
+    std::ostringstream m;
+    m << "base: did not reach (" << run->goal.x << ", " << run->goal.y << ") within " << (run->deadline - run->started)
+      << " s";
+    return finish(run, proto::Error{m.str(), proto::Severity::Fatal, "base"});
+  }
+
+  // Reached? Object targets: within reach of the object; poses: within sigma per axis.
+  const Vec2 d = run->goal - p;
+  const bool at_xy = run->object ? d.norm() <= run->sx : (std::abs(d.x) <= run->sx && std::abs(d.y) <= run->sy);
+  if (at_xy) {
+    const double err = run->has_theta ? wrap_angle(run->theta - th) : 0.0;
+    if (std::abs(err) <= run->stheta) return finish(run, std::nullopt);
+    const double w = std::clamp(params_.heading_gain * err, -lim.max_omega, lim.max_omega);
+    driver_.set_velocity({0, 0, std::abs(w) < 0.15 ? std::copysign(0.15, err) : w});
+    return;
+  }
+
+  // Waypoints: advance when close, or when the next one is already in sight.
+  auto& pts = run->path.points;
+  if (run->waypoint >= pts.size()) run->waypoint = pts.size() - 1;
+  while (run->waypoint + 1 < pts.size() &&
+         (distance(p, pts[run->waypoint]) < params_.waypoint_tolerance || planner_->free_line(p, pts[run->waypoint + 1])))
+    ++run->waypoint;
+  if (now - run->last_replan >= params_.replan_period) {  // pushed off the path by avoidance?
+    run->last_replan = now;
+    if (!planner_->free_line(p, pts[run->waypoint])) {
+      if (auto np = planner_->plan(p, run->goal)) run->path = std::move(*np), run->waypoint = 1;
+    }
+  }
+  const Vec2 wp = pts[std::min(run->waypoint, pts.size() - 1)];
+  double remaining = distance(p, wp);
+  for (std::size_t k = run->waypoint; k + 1 < pts.size(); ++k) remaining += distance(pts[k], pts[k + 1]);
+  const double bearing = wrap_angle(std::atan2(wp.y - p.y, wp.x - p.x) - th);
+  // Slow down so the robot can stop at the goal (v^2 = 2 a d).
+  const double v_goal = std::sqrt(2 * params_.decel * std::max(0.0, remaining - 0.5 * run->sx));
+  Twist wish;
+  if (lim.holonomic) {
+    const double v = std::min({lim.max_speed, v_goal + 0.05});
+    wish.vx = v * std::cos(bearing);
+    wish.vy = std::clamp(v * std::sin(bearing), -lim.max_lateral, lim.max_lateral);
+    const double want = run->has_theta ? run->theta : th;
+    wish.omega = std::clamp(params_.heading_gain * wrap_angle(want - th), -lim.max_omega, lim.max_omega);
+  } else if (std::abs(bearing) > params_.turn_in_place) {
+    wish.omega = std::clamp(params_.heading_gain * 1.5 * bearing, -lim.max_omega, lim.max_omega);
+  } else {
+    wish.vx = std::min(lim.max_speed, v_goal + 0.05) * std::cos(bearing);
+    wish.omega = std::clamp(params_.heading_gain * 1.5 * bearing, -lim.max_omega, lim.max_omega);
+  }
+  const Twist cmd = run->avoidance.update(driver_.scan(), wish, now, remaining);
+  driver_.set_velocity(cmd);
+}
+
+BaseResource::Drive BaseResource::drive() const {
+  Drive d;
+  if (!run_ || run_->over) return d;
+  d.active = true;
+  d.paused = run_->paused;
+  d.path = run_->path;
+  d.waypoint = run_->waypoint;
+  d.mode = run_->avoidance.mode();
+  d.zone = run_->avoidance.zone();
+  d.stress = run_->avoidance.stress();
+  d.panics = run_->avoidance.panics();
+  return d;
+}
+
+const Avoidance* BaseResource::avoidance() const { return run_ ? &run_->avoidance : nullptr; }
+
+}  // namespace actionpool::rtl
