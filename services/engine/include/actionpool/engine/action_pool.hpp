@@ -1,0 +1,259 @@
+#pragma once
+// The Action pool of one Resource (thesis §5.2, §5.6, §5.7; SPEC §1.2–1.7): it holds the Actions of
+// any number of Tasks, selects by eq. 5.1 whenever its content changes, runs at most one Action at a
+// time (reservation → ELstart → aPlan → ELfinal), interrupts it by the abort stages, and executes
+// the Tasks' tPlans. All state is owned by one hal::EventLoop: call every method on that loop's
+// thread; reservations, EL interactions and aPlans are asynchronous steps driven by the loop.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "actionpool/engine/el_port.hpp"
+#include "actionpool/engine/plan_runner.hpp"
+#include "actionpool/engine/pool_event.hpp"
+#include "actionpool/engine/remote_port.hpp"
+#include "actionpool/engine/result.hpp"
+#include "actionpool/engine/selection_policy.hpp"
+#include "actionpool/engine/stats_store.hpp"
+#include "actionpool/hal/event_loop.hpp"
+#include "actionpool/hal/resource.hpp"
+#include "actionpool/proto/model.hpp"
+#include "actionpool/proto/xml.hpp"
+
+namespace actionpool::engine {
+
+struct PoolConfig {
+  std::string name = "base";          // the resource's (and pool's) name
+  SelectionPolicy policy = SelectionPolicy::Greedy;
+  std::uint64_t seed = 1;             // roulette RNG
+  double focus_bonus = 0.1;           // added to a Task's priority once its first Action starts
+  double aging_rate = 0.0;            // priority per second of waiting
+  double exploration_weight = 0.2;    // exploratory: penalty w·ln(1 + times selected)
+  double t_ave_initial = 5.0;         // prior of the mean reservation time [s]
+  double t_ave_min = 0.1;             // floor, so exp(−t/t_ave) stays meaningful
+  double reservation_lambda = 0.1;    // weight of the newest reservation time in t_ave
+  // Wind-down of the running Action (t_w, v_w). The pool uses the running Action's remaining
+  // expected time (the thesis' future-work suggestion); the static values are the fallback when
+  // the running Action has no expected time at all (no prior, nothing learned).
+  double static_wind_down = 1.0;
+  double static_wind_down_var = 0.25;
+  int retry_limit = 1;                // fatal failures of one Action retried before its Task fails
+  // Remote kind of an entry with a foreign `pool=` but no `remote=`.
+  proto::RemoteKind default_remote = proto::RemoteKind::Monitored;
+  std::optional<proto::Library> library;  // resolves Task/Action/EL file names
+};
+
+// How a Task is started (SPEC §1.6): priority override, parameters and targets for this instance.
+struct TaskStart {
+  std::optional<double> priority;
+  proto::ValueMap parameters;           // override same-named Task/Action/aPlan parameters
+  std::vector<proto::TargetRef> targets;
+};
+
+enum class ActionStatus {
+  Waiting,        // in the pool, selectable
+  Reserving,      // running: context switch in progress
+  ElStart,        // running: ELstart interactions in progress
+  Running,        // running: aPlan (or, for a mutual remote Action, waiting for the remote one)
+  ElFinal,        // running: after the aPlan, ELfinal in progress (no longer abortable)
+  Sending,        // running: a remote Action being sent
+  RemotePending,  // placeholder for a monitored remote Action
+  Placeholder,    // never selectable; only an external event removes it
+};
+std::string_view to_string(ActionStatus status);
+
+enum class TaskStatus { Active, Paused, Idle, Completed, Failed, Removed };
+std::string_view to_string(TaskStatus status);
+
+struct ActionInfo {
+  Id id = 0;
+  Id task = 0;
+  std::string name;
+  ActionStatus status = ActionStatus::Waiting;
+  double priority = 0;
+  std::optional<CandidateTerms> last_terms;  // from the latest selection it took part in
+  int failures = 0;
+  std::string remote_pool;                   // remote Actions: where they go
+  proto::RemoteKind remote = proto::RemoteKind::None;
+};
+
+struct TaskInfo {
+  Id id = 0;
+  std::string name;
+  TaskStatus status = TaskStatus::Active;
+  double priority = 0;        // incl. focus bonus
+  bool focused = false;
+  int set = 0;                // index of the current set of the tPlan
+  int cycles = 0;             // completed replays of a periodic Task
+  std::vector<Id> actions;    // its Actions in this pool
+  std::vector<int> els;       // EL_IDs of its running ELs
+  std::optional<proto::Error> error;  // why it is paused / failed
+  bool placeholder = false;   // created for a single added Action
+};
+
+struct ErrorRecord {
+  double time = 0;
+  Id task = 0;
+  Id action = 0;
+  proto::Error error;
+};
+
+class ActionPool {
+ public:
+  ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
+             StatsStore& stats, ElPort* els = nullptr, RemotePort* remote = nullptr);
+  ~ActionPool();
+  ActionPool(const ActionPool&) = delete;
+  ActionPool& operator=(const ActionPool&) = delete;
+
+  const std::string& name() const { return config_.name; }
+  hal::EventLoop& loop() { return loop_; }
+  void add_observer(PoolObserver* observer);
+  void remove_observer(PoolObserver* observer);
+
+  // ---- control (SPEC §1.6) ----
+  // The Task's entries must be resolved (TaskEntry::action set), as proto::resolve does.
+  Result<Id> add_task(proto::Task task, const TaskStart& start = {});
+  // Load <name> (".xml" optional) from the library's task folders, resolve it and add it.
+  Result<Id> add_task_file(const std::string& name, const TaskStart& start = {});
+  // A single Action: a one-Action placeholder Task is created for it (thesis §5.7.1).
+  Result<Id> add_action(proto::Action action, std::optional<double> priority = {},
+                        proto::ValueMap parameters = {});
+  // An Action added to an existing Task outside its tPlan (an EL's addAction).
+  Result<Id> add_action_to_task(Id task, proto::Action action, std::optional<double> priority = {});
+  // A placeholder Action in a Task: never selected; holds the Task until removed.
+  Result<Id> add_placeholder(Id task, std::string name);
+  Status remove_task(Id task);
+  Status remove_action(Id action);
+  Status restart_action(Id action);   // undo it (if running) and put it back, unchanged
+  Status pause_task(Id task);
+  Status resume_task(Id task);        // also clears a recoverable error
+  Status set_priority(Id task, double priority);
+  void pause();                       // the running aPlan / reservation is paused, not aborted
+  void resume();
+  bool paused() const { return paused_; }
+  void set_policy(SelectionPolicy policy);
+  SelectionPolicy policy() const { return config_.policy; }
+
+  // ---- Event Listeners ----
+  // Apply one command of a triggered EL's response (addAction, removeAction, restartAction,
+  // addTask, removeTask, pauseTask, resumeTask, addEL, removeEL, setPriority).
+  Status apply_response(const proto::Response& response, const ElContext& from);
+  // An error an EL reports: recoverable pauses the EL's Task, fatal fails it.
+  void report_el_error(const ElContext& from, proto::Error error);
+
+  // ---- remote Actions, inbound (called by a RemotePort implementation on this pool's loop) ----
+  Result<Id> accept_remote(const RemoteRequest& request);
+  void remote_remove(Id action);
+  void remote_notice(const RemoteNotice& notice);
+
+  // ---- queries (for the REST layer) ----
+  std::vector<TaskInfo> tasks() const;
+  std::optional<TaskInfo> task(Id id) const;
+  std::vector<ActionInfo> actions() const;
+  std::optional<ActionInfo> action(Id id) const;
+  std::optional<ActionInfo> running() const;
+  const std::vector<ErrorRecord>& errors() const { return errors_; }
+  // Learned statistics (SPEC §1.7); key = Action definition key (its file name, else its name).
+  std::optional<RunningStat> plan_stats(const std::string& action_key) const;
+  double t_ave() const;
+  std::size_t size() const { return actions_.size(); }
+
+  // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
+  void select_now();
+  static std::string definition_key(const proto::Action& action);
+
+ private:
+  struct DefStats {
+    RunningStat plan;
+    double lambda = 0.1;
+    std::int64_t selected = 0;  // exploratory policy
+  };
+  struct TaskState;
+  struct PoolAction;
+  struct Execution;
+  enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
+
+  // tasks and tPlan
+  Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
+  void add_next_sets(TaskState& task);
+  void after_action_gone(TaskState& task);
+  void finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error = {});
+  Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
+                           const proto::TaskEntry* entry, int set_gen, std::optional<double> priority);
+  void erase_action(Id action, EventKind why, const std::string& detail = {});
+  PoolAction* find(Id action);
+  const PoolAction* find(Id action) const;
+  TaskState* find_task(Id task);
+  double effective_priority(const PoolAction& a, double now) const;
+  DefStats& def_stats(const proto::Action& def);
+
+  // selection and execution
+  void schedule_selection();
+  void select();
+  void start(PoolAction& a);
+  void begin_el_start();
+  void begin_plan();
+  void plan_done(PlanResult result);
+  void begin_el_final();
+  void complete_running();
+  void finish_completed(Id action);
+  // Interrupt the running Action by its abort stage; true if it is gone now, false if the stage
+  // finishes first (then the pool continues by itself).
+  bool interrupt_running(const std::string& why, bool remove_after);
+  void undo_running(const std::string& why);
+  void fail_running(proto::Error error);
+  void run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
+                        std::vector<ElCommand>& applied, std::function<void()> all_done);
+  void undo_interactions(const std::vector<ElCommand>& applied);
+  void stop_task_els(TaskState& task);
+  void send_remote(PoolAction& a);
+
+  // errors and events
+  void record_error(Id task, Id action, proto::Error error);
+  void handle_error(Id action, proto::Error error);
+  void emit(EventKind kind, Id task, Id action, std::string name, std::string detail = {},
+            std::optional<proto::Error> error = {});
+  std::optional<proto::Action> load_action_file(const std::string& filename, proto::Error& err) const;
+
+  PoolConfig config_;
+  hal::EventLoop& loop_;
+  hal::Resource& resource_;
+  PlanRunner& runner_;
+  StatsStore& stats_;
+  ElPort* els_;
+  RemotePort* remote_;
+  std::vector<PoolObserver*> observers_;
+
+  Id next_task_id_ = 1;
+  Id next_action_id_ = 1;
+  std::map<Id, std::unique_ptr<TaskState>> tasks_;
+  // Dense storage so selection walks contiguous memory; index_ maps id → position.
+  std::vector<std::unique_ptr<PoolAction>> actions_;
+  std::unordered_map<Id, std::size_t> index_;
+  std::map<std::string, std::unique_ptr<DefStats>> def_stats_;
+  RunningStat reservation_stat_;
+  std::unique_ptr<Execution> exec_;
+  std::uint64_t exec_gen_ = 0;
+  bool paused_ = false;
+  bool selection_scheduled_ = false;
+  hal::EventLoop::TimerId selection_timer_ = 0;
+  std::mt19937_64 rng_;
+  std::vector<ErrorRecord> errors_;
+  std::vector<std::pair<std::pair<Id, int>, proto::ElDef>> el_defs_;  // running ELs by (task, EL_ID)
+  // selection buffers, reused: no per-Action allocation while selecting
+  std::vector<std::size_t> cand_;
+  std::vector<const hal::Target*> cand_targets_;
+  std::vector<std::size_t> est_slot_;
+  std::vector<hal::Estimate> estimates_;
+  std::vector<CandidateTerms> terms_;
+  std::shared_ptr<bool> alive_;
+};
+
+}  // namespace actionpool::engine

@@ -1,0 +1,35 @@
+#pragma once
+// The Action pools of one robot connected in one process (tests and the embedded demo): a
+// RemotePort that delivers requests and notices on the receiving pool's loop, and the robot-wide
+// pause (all pools). A pool marked down answers every send with an error, as a timed-out ZeroMQ
+// peer would — the sending Action fails, nothing hangs.
+#include <map>
+#include <set>
+#include <string>
+
+#include "actionpool/engine/action_pool.hpp"
+#include "actionpool/engine/remote_port.hpp"
+
+namespace actionpool::engine {
+
+class PoolNetwork final : public RemotePort {
+ public:
+  void attach(ActionPool& pool);
+  void detach(const std::string& pool);
+  void set_down(const std::string& pool, bool down);
+  bool is_up(const std::string& pool) const;
+  ActionPool* pool(const std::string& name) const;
+
+  void pause_robot();   // pause every pool (SPEC §1.6)
+  void resume_robot();
+
+  void send(const RemoteRequest& request, std::function<void(Result<Id>)> accepted) override;
+  void remove(const std::string& pool, Id remote_action) override;
+  void notify(const RemoteNotice& notice) override;
+
+ private:
+  std::map<std::string, ActionPool*> pools_;
+  std::set<std::string> down_;
+};
+
+}  // namespace actionpool::engine

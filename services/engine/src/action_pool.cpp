@@ -1,0 +1,1357 @@
+#include "actionpool/engine/action_pool.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "actionpool/proto/xml.hpp"
+
+namespace actionpool::engine {
+
+namespace {
+
+constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
+
+proto::Error make_error(std::string message, std::string source,
+                        proto::Severity severity = proto::Severity::Fatal) {
+  return proto::Error{std::move(message), severity, std::move(source)};
+}
+
+proto::Value param_value(const proto::Parameter& p) {
+  if (p.type != proto::ValueType::Unknown) {
+    if (auto v = proto::Value::parse(p.type, p.value)) return *v;
+  }
+  return proto::Value(p.value);
+}
+
+}  // namespace
+
+// ---- internal state -------------------------------------------------------------------------
+
+struct RemoteOrigin {
+  std::string pool;
+  Id action = 0;
+  proto::RemoteKind kind = proto::RemoteKind::Monitored;
+};
+
+struct ActionPool::TaskState {
+  Id id = 0;
+  std::shared_ptr<proto::Task> def;
+  TaskStart start;
+  double base_priority = 0;
+  bool focused = false;
+  TaskStatus status = TaskStatus::Active;  // Active / Idle / Completed / Failed / Removed
+  bool paused = false;
+  std::optional<proto::Error> error;
+  bool placeholder = false;
+  std::vector<std::vector<std::size_t>> sets;  // entry indices of each set of the tPlan
+  std::size_t next_set = 0;
+  int set_gen = 0;       // generation of the current set (grows with replays)
+  int set_pending = 0;   // Actions of the current set still in the pool
+  int live = 0;          // all Actions of the Task in the pool
+  int cycles = 0;
+  bool added_this_cycle = false;
+  std::vector<int> els;  // EL_IDs of its running ELs
+  std::optional<RemoteOrigin> origin;  // a remote Action received from another pool
+
+  double priority(double focus_bonus) const { return base_priority + (focused ? focus_bonus : 0.0); }
+  bool finished() const {
+    return status == TaskStatus::Completed || status == TaskStatus::Failed || status == TaskStatus::Removed;
+  }
+};
+
+struct ActionPool::PoolAction {
+  Id id = 0;
+  TaskState* task = nullptr;
+  std::shared_ptr<const proto::Action> def;
+  proto::ValueMap params;
+  hal::Target target;
+  ActionStatus status = ActionStatus::Waiting;
+  std::optional<double> own_priority;
+  double added_at = 0;
+  double waiting_since = 0;
+  double aging_frozen = 0;
+  int set_gen = -1;  // -1: not part of a tPlan set (EL-added, placeholder)
+  int order = 0;
+  DefStats* stats = nullptr;
+  int failures = 0;
+  proto::RemoteKind remote = proto::RemoteKind::None;
+  std::string remote_pool;
+  Id remote_id = 0;
+  std::optional<CandidateTerms> last_terms;
+};
+
+struct ActionPool::Execution {
+  Id action = 0;
+  Stage stage = Stage::Reserving;
+  std::uint64_t gen = 0;
+  std::unique_ptr<hal::Reservation> reservation;
+  std::unique_ptr<PlanRun> run;
+  double started_at = 0;
+  double stage_started_at = 0;
+  double expected_tr = 0, expected_vr = 0;
+  double t_p = 0, v_p = 0;
+  double paused_total = 0;        // time spent paused, whole execution
+  double stage_paused_total = 0;  // time spent paused in the current stage
+  double paused_at = -1;
+  bool plan_deferred = false;     // ELstart ended while the pool was paused
+  std::vector<ElCommand> applied_start;
+  bool abort_requested = false;   // stage must finish first (ELstart, sending)
+  bool remove_after = false;
+  std::string abort_reason;
+};
+
+// ---- construction ---------------------------------------------------------------------------
+
+ActionPool::ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
+                       StatsStore& stats, ElPort* els, RemotePort* remote)
+    : config_(std::move(config)),
+      loop_(loop),
+      resource_(resource),
+      runner_(runner),
+      stats_(stats),
+      els_(els),
+      remote_(remote),
+      rng_(config_.seed),
+      alive_(std::make_shared<bool>(true)) {
+  if (auto s = stats_.reservation_time(config_.name)) {
+    reservation_stat_ = *s;
+  } else {
+    reservation_stat_.mean = config_.t_ave_initial;
+  }
+}
+
+ActionPool::~ActionPool() {
+  *alive_ = false;
+  if (selection_scheduled_) loop_.cancel(selection_timer_);
+  if (exec_) {
+    if (exec_->reservation) exec_->reservation->cancel();
+    if (exec_->run) exec_->run->abort();
+  }
+}
+
+void ActionPool::add_observer(PoolObserver* observer) {
+  if (observer) observers_.push_back(observer);
+}
+void ActionPool::remove_observer(PoolObserver* observer) {
+  observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
+std::string ActionPool::definition_key(const proto::Action& action) {
+  if (!action.source_file.empty()) return std::filesystem::path(action.source_file).filename().string();
+  return action.name;
+}
+
+ActionPool::DefStats& ActionPool::def_stats(const proto::Action& def) {
+  const std::string key = definition_key(def);
+  auto it = def_stats_.find(key);
+  if (it != def_stats_.end()) return *it->second;
+  auto s = std::make_unique<DefStats>();
+  if (auto stored = stats_.plan_time(key)) {
+    s->plan = *stored;
+  } else {
+    s->plan.mean = def.time_mean;  // the XML time="mean, var" is the prior
+    s->plan.var = def.time_var;
+  }
+  s->lambda = def.lambda;
+  return *def_stats_.emplace(key, std::move(s)).first->second;
+}
+
+ActionPool::PoolAction* ActionPool::find(Id action) {
+  auto it = index_.find(action);
+  return it == index_.end() ? nullptr : actions_[it->second].get();
+}
+const ActionPool::PoolAction* ActionPool::find(Id action) const {
+  auto it = index_.find(action);
+  return it == index_.end() ? nullptr : actions_[it->second].get();
+}
+ActionPool::TaskState* ActionPool::find_task(Id task) {
+  auto it = tasks_.find(task);
+  return it == tasks_.end() ? nullptr : it->second.get();
+}
+
+double ActionPool::effective_priority(const PoolAction& a, double now) const {
+  const double base = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
+  const bool running = exec_ && exec_->action == a.id;
+  const double aging = running ? a.aging_frozen : config_.aging_rate * std::max(0.0, now - a.waiting_since);
+  return base + aging;
+}
+
+double ActionPool::t_ave() const { return std::max(reservation_stat_.mean, config_.t_ave_min); }
+
+std::optional<RunningStat> ActionPool::plan_stats(const std::string& key) const {
+  auto it = def_stats_.find(key);
+  if (it != def_stats_.end()) return it->second->plan;
+  return stats_.plan_time(key);
+}
+
+// ---- events and errors ----------------------------------------------------------------------
+
+void ActionPool::emit(EventKind kind, Id task, Id action, std::string name, std::string detail,
+                      std::optional<proto::Error> error) {
+  if (observers_.empty()) return;
+  PoolEvent e;
+  e.kind = kind;
+  e.time = loop_.now();
+  e.pool = config_.name;
+  e.task = task;
+  e.action = action;
+  e.name = std::move(name);
+  e.detail = std::move(detail);
+  e.error = std::move(error);
+  for (auto* o : observers_) o->on_event(e);
+}
+
+void ActionPool::record_error(Id task, Id action, proto::Error error) {
+  errors_.push_back({loop_.now(), task, action, error});
+  std::string name;
+  if (auto* a = find(action)) name = a->def->name;
+  emit(EventKind::Error, task, action, std::move(name), std::string(proto::to_string(error.severity)), error);
+}
+
+// ---- Tasks and the tPlan (SPEC §1.3) ----------------------------------------------------------
+
+Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) {
+  // Refuse a Task whose entries are not resolved, before changing anything.
+  for (const auto& e : task.entries) {
+    if (!e.filename.empty() && !e.action) {
+      return make_error("Task '" + task.name + "': entry '" + e.filename + "' (line " +
+                            std::to_string(e.line) + ") has no resolved Action definition",
+                        "pool " + config_.name);
+    }
+  }
+  return create_task(std::make_shared<proto::Task>(std::move(task)), start, false);
+}
+
+Result<Id> ActionPool::add_task_file(const std::string& name, const TaskStart& start) {
+  if (!config_.library) return make_error("pool '" + config_.name + "' has no task library configured", "pool " + config_.name);
+  std::string file = name;
+  if (file.size() < 4 || file.substr(file.size() - 4) != ".xml") file += ".xml";
+  auto path = config_.library->find(config_.library->task_dirs, file);
+  if (!path) return make_error("no Task file '" + file + "' in the task library", "pool " + config_.name);
+  auto loaded = proto::load_task(*path);
+  if (!loaded) return make_error(loaded.diagnostics.str(), path->string());
+  proto::Diagnostics diags;
+  proto::resolve(*loaded.value, *config_.library, diags);
+  if (diags.has_errors()) return make_error(diags.str(), path->string());
+  return add_task(std::move(*loaded.value), start);
+}
+
+Result<Id> ActionPool::create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder) {
+  auto t = std::make_unique<TaskState>();
+  t->id = next_task_id_++;
+  def->id = t->id;
+  t->def = def;
+  t->start = start;
+  t->base_priority = start.priority.value_or(def->priority);
+  t->placeholder = placeholder;
+  // Sets of the tPlan: a wall entry closes the current set (a wall entry that also names an
+  // Action file opens the next set with it); entries after last="1" are not part of the plan.
+  std::vector<std::size_t> current;
+  for (std::size_t i = 0; i < def->entries.size(); ++i) {
+    const auto& e = def->entries[i];
+    if (e.wall) {
+      t->sets.push_back(std::move(current));
+      current.clear();
+    }
+    if (!e.filename.empty() || e.action) current.push_back(i);
+    if (e.last) break;
+  }
+  t->sets.push_back(std::move(current));
+  TaskState& ref = *t;
+  tasks_.emplace(ref.id, std::move(t));
+  emit(EventKind::TaskAdded, ref.id, 0, def->name);
+  if (!placeholder) add_next_sets(ref);
+  return ref.id;
+}
+
+Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
+                                     const proto::TaskEntry* entry, int set_gen, std::optional<double> priority) {
+  auto a = std::make_unique<PoolAction>();
+  a->id = next_action_id_++;
+  a->task = &task;
+  a->def = def;
+  a->own_priority = priority;
+  a->added_at = a->waiting_since = loop_.now();
+  a->set_gen = set_gen;
+  a->stats = &def_stats(*def);
+  // Parameters, most specific last: Task parameters, the entry's, the Task's targets, then what
+  // this start of the Task gave (thesis Table 6.2: Task parameters override the Action's).
+  for (const auto& p : task.def->parameters) a->params[p.name] = param_value(p);
+  if (entry) {
+    a->order = entry->order;
+    for (const auto& p : entry->parameters) a->params[p.name] = param_value(p);
+  }
+  for (const auto& tr : task.def->targets)
+    if (!tr.name.empty()) a->params[tr.name] = proto::Value(static_cast<std::int64_t>(tr.id));
+  for (const auto& tr : task.start.targets)
+    if (!tr.name.empty()) a->params[tr.name] = proto::Value(static_cast<std::int64_t>(tr.id));
+  for (const auto& [k, v] : task.start.parameters) a->params[k] = v;
+  a->target.object_id = def->object_id;
+  a->target.location = def->location;
+  a->target.sigma = def->sigma;
+  // A parameter or Target named objectID retargets the Action to that world-model object.
+  if (auto it = a->params.find("objectID"); it != a->params.end()) {
+    if (auto id = it->second.as_int()) {
+      a->target.object_id = *id;
+      a->target.location.clear();
+    }
+  }
+  const std::optional<std::string> pool = entry && entry->pool ? entry->pool : def->pool;
+  if (pool && !pool->empty() && *pool != config_.name) {
+    a->remote_pool = *pool;
+    a->remote = entry && entry->remote != proto::RemoteKind::None ? entry->remote : config_.default_remote;
+  }
+  // An Action with nothing to do and nowhere to go only holds its Task (thesis §5.2).
+  if (def->plan.nodes.empty() && def->location.empty() && !def->object_id && a->remote == proto::RemoteKind::None)
+    a->status = ActionStatus::Placeholder;
+  const Id id = a->id;
+  index_[id] = actions_.size();
+  actions_.push_back(std::move(a));
+  ++task.live;
+  emit(EventKind::ActionAdded, task.id, id, def->name);
+  schedule_selection();
+  return id;
+}
+
+void ActionPool::add_next_sets(TaskState& task) {
+  while (!task.finished() && task.set_pending == 0) {
+    if (task.next_set < task.sets.size()) {
+      const auto& set = task.sets[task.next_set++];
+      const int gen = ++task.set_gen;
+      for (std::size_t idx : set) {
+        const auto& entry = task.def->entries[idx];
+        if (!entry.action) continue;  // refused at add_task
+        auto def = std::make_shared<const proto::Action>(*entry.action);
+        if (ok(insert_action(task, def, &entry, gen, std::nullopt))) {
+          ++task.set_pending;
+          task.added_this_cycle = true;
+        }
+      }
+      continue;
+    }
+    if (task.live > 0) return;  // Actions its ELs added are still in the pool
+    if (task.def->replay && task.added_this_cycle) {  // periodic: start over
+      ++task.cycles;
+      task.next_set = 0;
+      task.added_this_cycle = false;
+      emit(EventKind::TaskRestarted, task.id, 0, task.def->name, "cycle " + std::to_string(task.cycles));
+      continue;
+    }
+    if (task.def->permanent || task.def->replay) {  // permanent (or an empty periodic Task): stays with its ELs
+      if (task.status != TaskStatus::Idle) {
+        task.status = TaskStatus::Idle;
+        emit(EventKind::TaskCompleted, task.id, 0, task.def->name, "idle (permanent)");
+      }
+      return;
+    }
+    finish_task(task, TaskStatus::Completed);
+    return;
+  }
+}
+
+void ActionPool::after_action_gone(TaskState& task) {
+  if (task.finished()) return;
+  if (task.placeholder && task.live == 0) {
+    finish_task(task, TaskStatus::Completed);
+    return;
+  }
+  if (!task.placeholder) add_next_sets(task);
+}
+
+void ActionPool::finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error) {
+  if (task.finished()) return;
+  task.status = status;
+  if (error) task.error = error;
+  // A remote Action that failed here is reported to its origin once, before it is removed.
+  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_ && status == TaskStatus::Failed) {
+    Id remote_id = 0;
+    for (const auto& a : actions_)
+      if (a->task == &task) remote_id = a->id;
+    remote_->notify({RemoteNotice::Kind::Failed, config_.name, task.origin->pool, task.origin->action, remote_id, task.error});
+    task.origin->kind = proto::RemoteKind::Unmonitored;  // no Removed notice after the failure
+  }
+  // Its running Action first (by its abort stage), then the rest of its Actions and its ELs.
+  if (exec_) {
+    if (auto* r = find(exec_->action); r && r->task == &task) interrupt_running("task " + std::string(to_string(status)), true);
+  }
+  std::vector<Id> ids;
+  for (const auto& a : actions_)
+    if (a->task == &task && !(exec_ && exec_->action == a->id)) ids.push_back(a->id);
+  for (Id id : ids) erase_action(id, EventKind::Removed, "task " + std::string(to_string(status)));
+  stop_task_els(task);
+  const EventKind kind = status == TaskStatus::Completed ? EventKind::TaskCompleted
+                         : status == TaskStatus::Failed  ? EventKind::TaskFailed
+                                                         : EventKind::TaskRemoved;
+  emit(kind, task.id, 0, task.def->name, {}, task.error);
+  schedule_selection();
+}
+
+void ActionPool::erase_action(Id id, EventKind why, const std::string& detail) {
+  auto it = index_.find(id);
+  if (it == index_.end()) return;
+  const std::size_t pos = it->second;
+  std::unique_ptr<PoolAction> a = std::move(actions_[pos]);
+  if (pos + 1 != actions_.size()) {
+    actions_[pos] = std::move(actions_.back());
+    index_[actions_[pos]->id] = pos;
+  }
+  actions_.pop_back();
+  index_.erase(id);
+  TaskState& task = *a->task;
+  // A monitored placeholder or a mutual original takes its remote Action with it (thesis §5.6.1).
+  if (why != EventKind::Completed && a->remote_id && remote_ &&
+      (a->remote == proto::RemoteKind::Monitored || a->remote == proto::RemoteKind::Mutual)) {
+    remote_->remove(a->remote_pool, a->remote_id);
+  }
+  if (why != EventKind::Completed && task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_ &&
+      why == EventKind::Removed) {
+    remote_->notify({RemoteNotice::Kind::Removed, config_.name, task.origin->pool, task.origin->action, id, {}});
+  }
+  emit(why, task.id, id, a->def->name, detail);
+  --task.live;
+  if (a->set_gen >= 0 && a->set_gen == task.set_gen) --task.set_pending;
+  after_action_gone(task);
+  schedule_selection();
+}
+
+// ---- control (SPEC §1.6) ----------------------------------------------------------------------
+
+Result<Id> ActionPool::add_action(proto::Action action, std::optional<double> priority, proto::ValueMap parameters) {
+  auto def = std::make_shared<proto::Task>();
+  def->name = action.name;
+  def->priority = priority.value_or(action.priority.value_or(0.0));
+  def->description = "placeholder Task for a single Action";
+  TaskStart start;
+  start.parameters = std::move(parameters);
+  auto t = create_task(def, start, true);
+  TaskState* task = find_task(value(t));
+  auto r = insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, std::nullopt);
+  return r;
+}
+
+Result<Id> ActionPool::add_action_to_task(Id task_id, proto::Action action, std::optional<double> priority) {
+  TaskState* task = find_task(task_id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(task_id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (task->status == TaskStatus::Idle) task->status = TaskStatus::Active;
+  return insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, priority);
+}
+
+Result<Id> ActionPool::add_placeholder(Id task_id, std::string name) {
+  TaskState* task = find_task(task_id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(task_id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  proto::Action a;
+  a.name = std::move(name);
+  return insert_action(*task, std::make_shared<const proto::Action>(std::move(a)), nullptr, -1, std::nullopt);
+}
+
+Status ActionPool::remove_task(Id id) {
+  TaskState* task = find_task(id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  finish_task(*task, TaskStatus::Removed);
+  return std::nullopt;
+}
+
+Status ActionPool::remove_action(Id id) {
+  PoolAction* a = find(id);
+  if (!a) return make_error("no Action " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (exec_ && exec_->action == id) {
+    interrupt_running("removed", true);
+  } else {
+    erase_action(id, EventKind::Removed, "removed");
+  }
+  schedule_selection();
+  return std::nullopt;
+}
+
+Status ActionPool::restart_action(Id id) {
+  PoolAction* a = find(id);
+  if (!a) return make_error("no Action " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (exec_ && exec_->action == id) interrupt_running("restarted", false);
+  schedule_selection();
+  return std::nullopt;
+}
+
+Status ActionPool::pause_task(Id id) {
+  TaskState* task = find_task(id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (task->paused) return std::nullopt;
+  task->paused = true;
+  emit(EventKind::TaskPaused, id, 0, task->def->name, {}, task->error);
+  if (exec_) {
+    if (auto* r = find(exec_->action); r && r->task == task) interrupt_running("task paused", false);
+  }
+  schedule_selection();
+  return std::nullopt;
+}
+
+Status ActionPool::resume_task(Id id) {
+  TaskState* task = find_task(id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!task->paused) return std::nullopt;
+  task->paused = false;
+  task->error.reset();
+  emit(EventKind::TaskResumed, id, 0, task->def->name);
+  schedule_selection();
+  return std::nullopt;
+}
+
+Status ActionPool::set_priority(Id id, double priority) {
+  TaskState* task = find_task(id);
+  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  task->base_priority = priority;
+  emit(EventKind::PriorityChanged, id, 0, task->def->name, std::to_string(task->priority(config_.focus_bonus)));
+  schedule_selection();
+  return std::nullopt;
+}
+
+void ActionPool::pause() {
+  if (paused_) return;
+  paused_ = true;
+  if (exec_) {
+    exec_->paused_at = loop_.now();
+    if (exec_->stage == Stage::Reserving && exec_->reservation) exec_->reservation->pause();
+    if (exec_->stage == Stage::Plan && exec_->run) exec_->run->pause();
+  }
+  emit(EventKind::PoolPaused, 0, 0, config_.name);
+}
+
+void ActionPool::resume() {
+  if (!paused_) return;
+  paused_ = false;
+  emit(EventKind::PoolResumed, 0, 0, config_.name);
+  if (exec_) {
+    if (exec_->paused_at >= 0) {
+      const double d = loop_.now() - exec_->paused_at;
+      exec_->paused_total += d;
+      exec_->stage_paused_total += d;
+      exec_->paused_at = -1;
+    }
+    if (exec_->stage == Stage::Reserving && exec_->reservation) exec_->reservation->resume();
+    if (exec_->stage == Stage::Plan && exec_->run) exec_->run->resume();
+    if (exec_->plan_deferred) {
+      exec_->plan_deferred = false;
+      begin_plan();
+    }
+  }
+  schedule_selection();
+}
+
+void ActionPool::set_policy(SelectionPolicy policy) {
+  config_.policy = policy;
+  emit(EventKind::PolicyChanged, 0, 0, config_.name, std::string(to_string(policy)));
+  schedule_selection();
+}
+
+// ---- selection (thesis eq. 5.1, SPEC §1.2) ----------------------------------------------------
+
+void ActionPool::schedule_selection() {
+  if (selection_scheduled_) return;
+  selection_scheduled_ = true;
+  std::weak_ptr<bool> alive = alive_;
+  selection_timer_ = loop_.post([this, alive] {
+    if (auto a = alive.lock(); !a || !*a) return;
+    selection_scheduled_ = false;
+    select();
+  });
+}
+
+void ActionPool::select_now() {
+  if (selection_scheduled_) {
+    loop_.cancel(selection_timer_);
+    selection_scheduled_ = false;
+  }
+  select();
+}
+
+void ActionPool::select() {
+  if (paused_) return;  // resume() selects again
+  // Stages that must finish first; the pool selects again when they do.
+  if (exec_ && (exec_->stage == Stage::ElFinal || exec_->stage == Stage::Sending || exec_->abort_requested ||
+                exec_->plan_deferred))
+    return;
+  const double now = loop_.now();
+  const Id running_id = exec_ ? exec_->action : 0;
+  cand_.clear();
+  cand_targets_.clear();
+  est_slot_.clear();
+  for (std::size_t i = 0; i < actions_.size(); ++i) {
+    const PoolAction& a = *actions_[i];
+    const bool running = a.id == running_id;
+    if (!running && a.status != ActionStatus::Waiting) continue;
+    if (a.task->paused) continue;
+    cand_.push_back(i);
+    // Unmonitored/monitored remote Actions do not use this resource; the running Action needs
+    // no more context switch once reserved; objectID=1 never does.
+    const bool no_estimate = a.target.is_self() || a.remote == proto::RemoteKind::Unmonitored ||
+                             a.remote == proto::RemoteKind::Monitored || a.remote == proto::RemoteKind::Mutual ||
+                             (running && exec_->stage != Stage::Reserving);
+    if (no_estimate) {
+      est_slot_.push_back(kNoSlot);
+    } else {
+      est_slot_.push_back(cand_targets_.size());
+      cand_targets_.push_back(&a.target);
+    }
+  }
+  if (cand_.empty()) return;
+  estimates_.assign(cand_targets_.size(), hal::Estimate{});
+  if (!cand_targets_.empty()) resource_.estimate_batch(resource_.state(), cand_targets_, estimates_);
+
+  const double tave = t_ave();
+  // Wind-down of the running Action: its remaining expected time (thesis §5.2 future work);
+  // the static per-pool value when it has no expected time at all.
+  double t_w = 0, v_w = 0;
+  if (exec_) {
+    const double expected = exec_->expected_tr + exec_->t_p;
+    if (expected > 0) {
+      double paused = exec_->paused_total;
+      if (exec_->paused_at >= 0) paused += now - exec_->paused_at;
+      t_w = std::max(0.0, expected - (now - exec_->started_at - paused));
+      v_w = exec_->v_p + (exec_->stage == Stage::Reserving ? exec_->expected_vr : 0.0);
+    } else {
+      t_w = config_.static_wind_down;
+      v_w = config_.static_wind_down_var;
+    }
+  }
+  terms_.resize(cand_.size());
+  const bool exploratory = config_.policy == SelectionPolicy::Exploratory;
+  std::size_t best = kNoSlot;
+  for (std::size_t k = 0; k < cand_.size(); ++k) {
+    PoolAction& a = *actions_[cand_[k]];
+    CandidateTerms& T = terms_[k];
+    T.action = a.id;
+    T.task = a.task->id;
+    T.running = a.id == running_id;
+    T.p = effective_priority(a, now);
+    T.t_p = a.stats->plan.mean;
+    T.v_p = a.stats->plan.var;
+    T.reachable = true;
+    if (est_slot_[k] == kNoSlot) {
+      T.t_r = T.v_r = 0;
+    } else {
+      const hal::Estimate& e = estimates_[est_slot_[k]];
+      T.t_r = e.time;
+      T.v_r = e.variance;
+      T.reachable = e.reachable;
+    }
+    T.t_ave = tave;
+    if (T.running) {
+      T.t_w = T.v_w = 0;
+      T.t = T.t_p + T.t_r + std::sqrt(T.v_p + T.v_r);                          // thesis eq. 5.1
+    } else {
+      T.t_w = t_w;
+      T.v_w = v_w;
+      T.t = T.t_p + T.t_r + T.t_w + std::sqrt(T.v_p + T.v_r + T.v_w);          // thesis eq. 5.1
+    }
+    T.lambda = T.p + std::exp(-T.t / tave);                                   // thesis eq. 5.1
+    T.score = exploratory ? T.lambda - config_.exploration_weight * std::log1p(static_cast<double>(a.stats->selected))
+                          : T.lambda;
+    a.last_terms = T;
+    if (!T.reachable) continue;
+    if (best == kNoSlot) {
+      best = k;
+      continue;
+    }
+    const CandidateTerms& B = terms_[best];
+    if (T.score > B.score) {
+      best = k;
+    } else if (T.score == B.score) {
+      const PoolAction& b = *actions_[cand_[best]];
+      if (a.added_at < b.added_at || (a.added_at == b.added_at && a.id < b.id)) best = k;
+    }
+  }
+  if (best == kNoSlot) return;  // nothing reachable
+  if (config_.policy == SelectionPolicy::Roulette) {
+    double sum = 0;
+    for (const auto& T : terms_)
+      if (T.reachable) sum += std::max(0.0, T.score);
+    if (sum > 0) {
+      double r = std::uniform_real_distribution<double>(0.0, sum)(rng_);
+      for (std::size_t k = 0; k < terms_.size(); ++k) {
+        if (!terms_[k].reachable) continue;
+        const double w = std::max(0.0, terms_[k].score);
+        if (w <= 0) continue;
+        best = k;
+        if (r < w) break;
+        r -= w;
+      }
+    }
+  }
+  const Id chosen = terms_[best].action;
+  if (!observers_.empty()) {
+    PoolEvent e;
+    e.kind = EventKind::Selected;
+    e.time = now;
+    e.pool = config_.name;
+    e.task = terms_[best].task;
+    e.action = chosen;
+    e.name = actions_[cand_[best]]->def->name;
+    e.candidates = std::span<const CandidateTerms>(terms_.data(), terms_.size());
+    e.chosen = &terms_[best];
+    for (auto* o : observers_) o->on_event(e);
+  }
+  if (chosen == running_id) return;
+  if (exec_ && !interrupt_running("preempted by Action " + std::to_string(chosen), false)) return;
+  if (PoolAction* a = find(chosen); a && a->status == ActionStatus::Waiting && !paused_) start(*a);
+}
+
+// ---- execution ------------------------------------------------------------------------------
+
+void ActionPool::start(PoolAction& a) {
+  const double now = loop_.now();
+  exec_ = std::make_unique<Execution>();
+  exec_->action = a.id;
+  exec_->gen = ++exec_gen_;
+  exec_->started_at = exec_->stage_started_at = now;
+  exec_->t_p = a.stats->plan.mean;
+  exec_->v_p = a.stats->plan.var;
+  if (a.last_terms) {
+    exec_->expected_tr = a.last_terms->t_r;
+    exec_->expected_vr = a.last_terms->v_r;
+  }
+  a.aging_frozen = config_.aging_rate * std::max(0.0, now - a.waiting_since);
+  ++a.stats->selected;
+  TaskState& task = *a.task;
+  if (!task.focused) {  // focus: stick to what was started (thesis §5.2)
+    task.focused = true;
+    if (config_.focus_bonus != 0)
+      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, std::to_string(task.priority(config_.focus_bonus)));
+  }
+  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
+    remote_->notify({RemoteNotice::Kind::Started, config_.name, task.origin->pool, task.origin->action, a.id, {}});
+  if (a.remote == proto::RemoteKind::Unmonitored || a.remote == proto::RemoteKind::Monitored) {
+    exec_->stage = Stage::Sending;
+    a.status = ActionStatus::Sending;
+    send_remote(a);
+    return;
+  }
+  exec_->stage = Stage::Reserving;
+  a.status = ActionStatus::Reserving;
+  emit(EventKind::Reserving, task.id, a.id, a.def->name);
+  if (a.target.is_self() || a.remote == proto::RemoteKind::Mutual) {
+    // objectID=1: no reservation. A mutual original keeps the resource where it is (SPEC §1.4).
+    emit(EventKind::Reserved, task.id, a.id, a.def->name, "no reservation needed");
+    begin_el_start();
+    return;
+  }
+  const std::uint64_t gen = exec_->gen;
+  std::weak_ptr<bool> alive = alive_;
+  // The continuation is posted so a resource that answers inside reserve() sees a consistent pool.
+  auto res = resource_.reserve(a.target, [this, gen, alive](std::optional<proto::Error> err) {
+    loop_.post([this, gen, alive, err] {
+      if (auto l = alive.lock(); !l || !*l) return;
+      if (!exec_ || exec_->gen != gen || exec_->stage != Stage::Reserving) return;
+      PoolAction* ra = find(exec_->action);
+      if (!ra) return;
+      exec_->reservation.reset();
+      if (err) {
+        handle_error(ra->id, *err);
+        return;
+      }
+      const double took = loop_.now() - exec_->stage_started_at - exec_->stage_paused_total;
+      reservation_stat_.add(took, config_.reservation_lambda);
+      stats_.put_reservation_time(config_.name, reservation_stat_);
+      emit(EventKind::Reserved, ra->task->id, ra->id, ra->def->name);
+      begin_el_start();
+    });
+  });
+  if (exec_ && exec_->gen == gen) exec_->reservation = std::move(res);
+}
+
+void ActionPool::begin_el_start() {
+  PoolAction* a = find(exec_->action);
+  exec_->stage = Stage::ElStart;
+  exec_->stage_started_at = loop_.now();
+  exec_->stage_paused_total = 0;
+  a->status = ActionStatus::ElStart;
+  const std::uint64_t gen = exec_->gen;
+  run_interactions(a->def->el_start, *a, exec_->applied_start, [this, gen] {
+    if (!exec_ || exec_->gen != gen) return;
+    if (exec_->abort_requested) {  // ELstart blocks; an abort takes effect now, as an aPlan abort
+      const bool remove = exec_->remove_after;
+      const Id id = exec_->action;
+      undo_running(exec_->abort_reason + " (stage ELstart)");
+      if (remove) erase_action(id, EventKind::Removed, "removed");
+      schedule_selection();
+      return;
+    }
+    if (paused_) {
+      exec_->plan_deferred = true;
+      return;
+    }
+    begin_plan();
+  });
+}
+
+void ActionPool::begin_plan() {
+  PoolAction* a = find(exec_->action);
+  exec_->stage = Stage::Plan;
+  exec_->stage_started_at = loop_.now();
+  exec_->stage_paused_total = 0;
+  a->status = ActionStatus::Running;
+  emit(EventKind::Started, a->task->id, a->id, a->def->name);
+  if (a->remote == proto::RemoteKind::Mutual) {
+    send_remote(*a);  // the "aPlan" holds the resource until the remote Action ends
+    return;
+  }
+  const std::uint64_t gen = exec_->gen;
+  std::weak_ptr<bool> alive = alive_;
+  if (a->def->plan.nodes.empty()) {
+    loop_.post([this, gen, alive] {
+      if (auto l = alive.lock(); !l || !*l) return;
+      if (exec_ && exec_->gen == gen && exec_->stage == Stage::Plan) plan_done({});
+    });
+    return;
+  }
+  auto run = runner_.start(a->def->plan, a->params, [this, gen, alive](PlanResult r) {
+    loop_.post([this, gen, alive, r = std::move(r)]() mutable {
+      if (auto l = alive.lock(); !l || !*l) return;
+      if (exec_ && exec_->gen == gen && exec_->stage == Stage::Plan) plan_done(std::move(r));
+    });
+  });
+  if (exec_ && exec_->gen == gen) exec_->run = std::move(run);
+}
+
+void ActionPool::plan_done(PlanResult result) {
+  PoolAction* a = find(exec_->action);
+  exec_->run.reset();
+  if (result.error) {
+    handle_error(a->id, *result.error);
+    return;
+  }
+  if (a->remote != proto::RemoteKind::Mutual) {
+    const double took = loop_.now() - exec_->stage_started_at - exec_->stage_paused_total;
+    a->stats->plan.add(took, a->stats->lambda);
+    stats_.put_plan_time(definition_key(*a->def), a->stats->plan);
+  }
+  begin_el_final();
+}
+
+void ActionPool::begin_el_final() {
+  PoolAction* a = find(exec_->action);
+  exec_->stage = Stage::ElFinal;
+  a->status = ActionStatus::ElFinal;
+  const std::uint64_t gen = exec_->gen;
+  std::vector<ElCommand> applied;  // ELfinal is the Action's effect; it is not undone
+  run_interactions(a->def->el_final, *a, applied, [this, gen] {
+    if (!exec_ || exec_->gen != gen) return;
+    complete_running();
+  });
+}
+
+void ActionPool::complete_running() {
+  const Id id = exec_->action;
+  exec_.reset();
+  ++exec_gen_;
+  finish_completed(id);
+}
+
+void ActionPool::finish_completed(Id id) {
+  PoolAction* a = find(id);
+  if (!a) return;
+  a->status = ActionStatus::Waiting;  // no longer running; erased below
+  TaskState& task = *a->task;
+  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
+    remote_->notify({RemoteNotice::Kind::Completed, config_.name, task.origin->pool, task.origin->action, id, {}});
+  // OR alternatives of the same set go with it (thesis §5.6).
+  std::vector<Id> alternatives;
+  if (a->set_gen >= 0) {
+    for (const auto& o : actions_)
+      if (o->id != id && o->task == &task && o->set_gen == a->set_gen && o->order == a->order) alternatives.push_back(o->id);
+  }
+  const bool task_alive = !task.finished();
+  erase_action(id, EventKind::Completed);
+  if (task_alive) {
+    for (Id alt : alternatives) erase_action(alt, EventKind::Removed, "alternative of Action " + std::to_string(id) + " completed");
+  }
+  schedule_selection();
+}
+
+bool ActionPool::interrupt_running(const std::string& why, bool remove_after) {
+  if (!exec_) return true;
+  const Id id = exec_->action;
+  switch (exec_->stage) {
+    case Stage::Reserving:  // stop the motion (undo_running cancels the reservation)
+      undo_running(why + " (stage reservation)");
+      break;
+    case Stage::ElStart:  // blocking: finish it, then treat as an aPlan abort
+      if (exec_->plan_deferred) {  // ELstart already finished while the pool was paused
+        undo_running(why + " (stage ELstart)");
+        break;
+      }
+      [[fallthrough]];
+    case Stage::Sending:
+      exec_->abort_requested = true;
+      exec_->remove_after = exec_->remove_after || remove_after;
+      exec_->abort_reason = why;
+      return false;
+    case Stage::Plan:  // the aPlan's interruption routine, and ELstart undone
+      if (exec_->run) exec_->run->abort();
+      exec_->run.reset();
+      if (PoolAction* a = find(id); a && a->remote == proto::RemoteKind::Mutual && a->remote_id && remote_) {
+        remote_->remove(a->remote_pool, a->remote_id);
+        a->remote_id = 0;
+      }
+      undo_running(why + " (stage aPlan)");
+      break;
+    case Stage::ElFinal:  // the effect is there: not aborted, ELfinal runs to the end
+      return false;
+  }
+  if (remove_after) erase_action(id, EventKind::Removed, why);
+  return true;
+}
+
+void ActionPool::undo_running(const std::string& why) {
+  const Id id = exec_->action;
+  std::vector<ElCommand> applied = std::move(exec_->applied_start);
+  if (exec_->reservation) exec_->reservation->cancel();
+  if (exec_->run) exec_->run->abort();
+  exec_.reset();
+  ++exec_gen_;
+  undo_interactions(applied);
+  PoolAction* a = find(id);
+  if (!a) return;
+  a->status = ActionStatus::Waiting;  // back in the pool, unchanged: restarts from its reservation
+  a->waiting_since = loop_.now();
+  a->remote_id = 0;
+  emit(EventKind::Interrupted, a->task->id, id, a->def->name, why);
+  if (a->task->origin && a->task->origin->kind != proto::RemoteKind::Unmonitored && remote_)
+    remote_->notify({RemoteNotice::Kind::Interrupted, config_.name, a->task->origin->pool, a->task->origin->action, id, {}});
+}
+
+void ActionPool::handle_error(Id id, proto::Error error) {
+  PoolAction* a = find(id);
+  if (!a) return;
+  const Id task_id = a->task->id;
+  record_error(task_id, id, error);
+  if (exec_ && exec_->action == id) {
+    std::vector<ElCommand> applied = std::move(exec_->applied_start);
+    if (exec_->reservation) exec_->reservation->cancel();
+    if (exec_->run) exec_->run->abort();
+    exec_.reset();
+    ++exec_gen_;
+    undo_interactions(applied);
+  }
+  if (a->remote_id && remote_ && a->remote == proto::RemoteKind::Mutual) remote_->remove(a->remote_pool, a->remote_id);
+  a->remote_id = 0;
+  a->status = ActionStatus::Waiting;
+  a->waiting_since = loop_.now();
+  TaskState& task = *a->task;
+  if (error.severity == proto::Severity::Recoverable) {
+    // Recoverable: the Task is paused with its error until a user fixes it and resumes.
+    emit(EventKind::Interrupted, task_id, id, a->def->name, "recoverable error: " + error.message, error);
+    task.error = error;
+    if (!task.paused) {
+      task.paused = true;
+      emit(EventKind::TaskPaused, task_id, 0, task.def->name, error.message, error);
+    }
+  } else {
+    ++a->failures;
+    emit(EventKind::Failed, task_id, id, a->def->name,
+         "failure " + std::to_string(a->failures) + " of " + std::to_string(config_.retry_limit + 1), error);
+    if (a->failures > config_.retry_limit) finish_task(task, TaskStatus::Failed, error);
+  }
+  schedule_selection();
+}
+
+void ActionPool::fail_running(proto::Error error) {
+  if (exec_) handle_error(exec_->action, std::move(error));
+}
+
+// ---- Event Listener interactions --------------------------------------------------------------
+
+void ActionPool::run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
+                                  std::vector<ElCommand>& applied, std::function<void()> all_done) {
+  if (list.empty() || !els_) {
+    all_done();
+    return;
+  }
+  std::vector<ElCommand> cmds;
+  for (const auto& ia : list) {
+    ElCommand c;
+    c.kind = ia.kind == proto::ElInteraction::Kind::Add ? ElCommand::Kind::Start : ElCommand::Kind::Stop;
+    c.pool = config_.name;
+    c.task = ia.task_id.value_or(a.task->id);  // "IDs will get actions IDs"; 0 = independent
+    c.action = ia.action_id.value_or(a.id);
+    c.el = ia.el_id;
+    c.filename = ia.filename;
+    if (c.kind == ElCommand::Kind::Start) {
+      if (ia.header) {
+        c.def = ia.header;
+      } else if (!ia.filename.empty() && config_.library) {
+        if (auto p = config_.library->find(config_.library->el_dirs, ia.filename)) {
+          auto l = proto::load_el(*p);
+          if (l) c.def = *l.value;
+          else record_error(a.task->id, a.id, make_error(l.diagnostics.str(), p->string()));
+        }
+      }
+      if (!c.def) {
+        record_error(a.task->id, a.id, make_error("EL " + std::to_string(ia.el_id) + ": no definition for '" + ia.filename + "'",
+                                                  "Action " + a.def->name));
+        continue;
+      }
+    }
+    cmds.push_back(std::move(c));
+  }
+  auto pending = std::make_shared<std::size_t>(cmds.size());
+  if (cmds.empty()) {
+    all_done();
+    return;
+  }
+  auto done = std::make_shared<std::function<void()>>(std::move(all_done));
+  std::weak_ptr<bool> alive = alive_;
+  for (auto& c : cmds) {
+    // Bookkeeping of running ELs per Task, so removing a Task stops them and undo can restart.
+    const auto key = std::make_pair(c.task, c.el);
+    if (c.kind == ElCommand::Kind::Start) {
+      if (TaskState* t = find_task(c.task)) {
+        if (std::find(t->els.begin(), t->els.end(), c.el) == t->els.end()) t->els.push_back(c.el);
+      }
+      el_defs_.erase(std::remove_if(el_defs_.begin(), el_defs_.end(), [&](const auto& e) { return e.first == key; }), el_defs_.end());
+      el_defs_.emplace_back(key, *c.def);
+      emit(EventKind::ElStarted, c.task, c.action, c.def->exe_filename, "EL " + std::to_string(c.el));
+    } else {
+      if (TaskState* t = find_task(c.task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), c.el), t->els.end());
+      if (!c.def) {
+        for (const auto& e : el_defs_)
+          if (e.first == key) c.def = e.second;
+      }
+      emit(EventKind::ElStopped, c.task, c.action, c.def ? c.def->exe_filename : c.filename, "EL " + std::to_string(c.el));
+    }
+    applied.push_back(c);
+    const Id task_id = a.task->id, action_id = a.id;
+    els_->apply(c, [this, pending, done, alive, task_id, action_id](Status s) {
+      if (auto l = alive.lock(); !l || !*l) return;
+      if (s) record_error(task_id, action_id, *s);
+      if (--*pending == 0) (*done)();
+    });
+  }
+}
+
+void ActionPool::undo_interactions(const std::vector<ElCommand>& applied) {
+  if (!els_) return;
+  for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
+    ElCommand c = *it;
+    if (c.kind == ElCommand::Kind::Start) {
+      c.kind = ElCommand::Kind::Stop;
+      if (TaskState* t = find_task(c.task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), c.el), t->els.end());
+    } else {
+      if (!c.def) continue;  // an EL this pool never saw started cannot be restarted
+      c.kind = ElCommand::Kind::Start;
+      if (TaskState* t = find_task(c.task)) t->els.push_back(c.el);
+    }
+    emit(c.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, c.task, c.action,
+         c.def ? c.def->exe_filename : c.filename, "EL " + std::to_string(c.el) + " (undo ELstart)");
+    els_->apply(c, [](Status) {});
+  }
+}
+
+void ActionPool::stop_task_els(TaskState& task) {
+  std::vector<int> els = std::move(task.els);
+  task.els.clear();
+  if (!els_) return;
+  for (int el : els) {
+    ElCommand c;
+    c.kind = ElCommand::Kind::Stop;
+    c.pool = config_.name;
+    c.task = task.id;
+    c.el = el;
+    emit(EventKind::ElStopped, task.id, 0, {}, "EL " + std::to_string(el) + " (Task ended)");
+    els_->apply(c, [](Status) {});
+  }
+}
+
+// ---- remote Actions (SPEC §1.4) ---------------------------------------------------------------
+
+void ActionPool::send_remote(PoolAction& a) {
+  if (!remote_) {
+    fail_running(make_error("no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
+                            "pool " + config_.name));
+    return;
+  }
+  RemoteRequest req;
+  req.from_pool = config_.name;
+  req.to_pool = a.remote_pool;
+  req.kind = a.remote;
+  req.origin_task = a.task->id;
+  req.origin_action = a.id;
+  req.action = *a.def;
+  req.action.pool.reset();
+  req.priority = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
+  req.parameters = a.params;
+  const std::uint64_t gen = exec_->gen;
+  const Id id = a.id;
+  std::weak_ptr<bool> alive = alive_;
+  remote_->send(req, [this, gen, id, alive](Result<Id> r) {
+    if (auto l = alive.lock(); !l || !*l) return;
+    PoolAction* sa = find(id);
+    const bool current = exec_ && exec_->gen == gen && exec_->action == id;
+    if (!sa || !current) {  // interrupted or removed meanwhile: take the remote one back
+      if (ok(r) && remote_ && (!sa || sa->remote != proto::RemoteKind::Unmonitored)) {
+        std::string pool = sa ? sa->remote_pool : std::string();
+        if (!pool.empty()) remote_->remove(pool, value(r));
+      }
+      return;
+    }
+    if (!ok(r)) {
+      handle_error(id, error(r));
+      return;
+    }
+    sa->remote_id = value(r);
+    emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name,
+         "to pool " + sa->remote_pool + " as Action " + std::to_string(sa->remote_id));
+    if (sa->remote == proto::RemoteKind::Mutual) return;  // stays running until the remote one ends
+    if (exec_->abort_requested) {
+      const bool remove = exec_->remove_after;
+      const std::string why = exec_->abort_reason;
+      if (sa->remote == proto::RemoteKind::Monitored) remote_->remove(sa->remote_pool, sa->remote_id);
+      undo_running(why + " (stage sending)");
+      if (remove) erase_action(id, EventKind::Removed, why);
+      schedule_selection();
+      return;
+    }
+    if (sa->remote == proto::RemoteKind::Unmonitored) {  // sent and forgotten: done here
+      complete_running();
+      return;
+    }
+    // Monitored: a placeholder stays until the remote Action completes; the resource is free.
+    sa->status = ActionStatus::RemotePending;
+    exec_.reset();
+    ++exec_gen_;
+    schedule_selection();
+  });
+}
+
+Result<Id> ActionPool::accept_remote(const RemoteRequest& req) {
+  auto def = std::make_shared<proto::Task>();
+  def->name = req.action.name;
+  def->priority = req.priority;
+  def->description = "remote Action from pool " + req.from_pool;
+  TaskStart start;
+  start.parameters = req.parameters;
+  auto t = create_task(def, start, true);
+  TaskState* task = find_task(value(t));
+  task->origin = RemoteOrigin{req.from_pool, req.origin_action, req.kind};
+  return insert_action(*task, std::make_shared<const proto::Action>(req.action), nullptr, -1, std::nullopt);
+}
+
+void ActionPool::remote_remove(Id id) {
+  PoolAction* a = find(id);
+  if (!a) return;
+  if (a->task->origin) a->task->origin->kind = proto::RemoteKind::Unmonitored;  // the origin asked: no notice back
+  remove_action(id);
+}
+
+void ActionPool::remote_notice(const RemoteNotice& n) {
+  PoolAction* a = find(n.origin_action);
+  if (!a || a->remote_id != n.remote_action) return;  // stale: that send was taken back
+  const bool running = exec_ && exec_->action == a->id;
+  switch (n.kind) {
+    case RemoteNotice::Kind::Started:
+      return;
+    case RemoteNotice::Kind::Completed:
+      emit(EventKind::RemoteDone, a->task->id, a->id, a->def->name, "completed in pool " + n.from_pool);
+      if (running && exec_->stage == Stage::Plan) {
+        plan_done({});  // mutual: the original's aPlan ends with the remote one
+      } else if (a->status == ActionStatus::RemotePending) {
+        a->remote_id = 0;
+        finish_completed(a->id);  // counts as completed in its set; OR alternatives go
+      }
+      return;
+    case RemoteNotice::Kind::Failed: {
+      proto::Error err = n.error.value_or(make_error("remote Action failed", "pool " + n.from_pool));
+      a->remote_id = 0;
+      if (running || a->status == ActionStatus::RemotePending) handle_error(a->id, err);
+      return;
+    }
+    case RemoteNotice::Kind::Interrupted:
+      // Monitored: treated like any Action there. Mutual: the original is restarted.
+      if (running && a->remote == proto::RemoteKind::Mutual && exec_->stage == Stage::Plan) {
+        remote_->remove(a->remote_pool, a->remote_id);
+        a->remote_id = 0;
+        undo_running("remote Action interrupted in pool " + n.from_pool);
+        schedule_selection();
+      }
+      return;
+    case RemoteNotice::Kind::Removed:
+      a->remote_id = 0;
+      if (running) {
+        interrupt_running("remote Action removed in pool " + n.from_pool, true);
+      } else {
+        erase_action(a->id, EventKind::Removed, "remote Action removed in pool " + n.from_pool);
+      }
+      schedule_selection();
+      return;
+  }
+}
+
+// ---- EL responses (SPEC §1.5) -----------------------------------------------------------------
+
+std::optional<proto::Action> ActionPool::load_action_file(const std::string& filename, proto::Error& err) const {
+  if (!config_.library) {
+    err = make_error("pool '" + config_.name + "' has no library to load '" + filename + "'", "pool " + config_.name);
+    return std::nullopt;
+  }
+  auto p = config_.library->find(config_.library->action_dirs, filename);
+  if (!p) {
+    err = make_error("no Action file '" + filename + "' in the library", "pool " + config_.name);
+    return std::nullopt;
+  }
+  auto l = proto::load_action(*p);
+  if (!l) {
+    err = make_error(l.diagnostics.str(), p->string());
+    return std::nullopt;
+  }
+  proto::Diagnostics diags;
+  proto::resolve(*l.value, *config_.library, diags);
+  if (diags.has_errors()) {
+    err = make_error(diags.str(), p->string());
+    return std::nullopt;
+  }
+  return std::move(*l.value);
+}
+
+Status ActionPool::apply_response(const proto::Response& r, const ElContext& from) {
+  const std::string src = "EL " + std::to_string(from.el) + " of Task " + std::to_string(from.task);
+  auto fail = [&](std::string msg) -> Status {
+    proto::Error e = make_error("response '" + r.command + "': " + std::move(msg), src);
+    record_error(from.task, from.action, e);
+    return e;
+  };
+  if (!r.pool.empty() && r.pool != config_.name) return fail("addressed to pool '" + r.pool + "', not '" + config_.name + "'");
+  const Id task = r.task_id.value_or(from.task);
+  const Id action = r.action_id.value_or(from.action);
+  const std::string& c = r.command;
+  if (c == "addAction") {
+    proto::Error err;
+    auto def = load_action_file(r.filename, err);
+    if (!def) return fail(err.message);
+    TaskState* t = find_task(task);
+    Result<Id> res = t && !t->finished() ? add_action_to_task(task, std::move(*def), r.priority)
+                                         : add_action(std::move(*def), r.priority);
+    if (!ok(res)) return fail(error(res).message);
+    return std::nullopt;
+  }
+  if (c == "removeAction" || c == "restartAction") {
+    if (!find(action)) return fail("no Action " + std::to_string(action));
+    return c == "removeAction" ? remove_action(action) : restart_action(action);
+  }
+  if (c == "addTask") {
+    TaskStart s;
+    s.priority = r.priority;
+    auto res = add_task_file(r.filename, s);
+    if (!ok(res)) return fail(error(res).message);
+    return std::nullopt;
+  }
+  if (c == "removeTask" || c == "pauseTask" || c == "resumeTask" || c == "setPriority") {
+    TaskState* t = find_task(task);
+    if (!t || t->finished()) return fail("no Task " + std::to_string(task));
+    if (c == "removeTask") return remove_task(task);
+    if (c == "pauseTask") return pause_task(task);
+    if (c == "resumeTask") return resume_task(task);
+    if (!r.priority) return fail("setPriority needs a priority");
+    return set_priority(task, *r.priority);
+  }
+  if (c == "addEL" || c == "removeEL") {
+    if (!els_) return fail("pool has no EL port");
+    ElCommand cmd;
+    cmd.pool = config_.name;
+    cmd.task = task;
+    cmd.action = action;
+    cmd.el = r.el_id.value_or(0);
+    cmd.filename = r.filename;
+    if (c == "addEL") {
+      cmd.kind = ElCommand::Kind::Start;
+      if (!config_.library) return fail("pool has no library to load '" + r.filename + "'");
+      auto p = config_.library->find(config_.library->el_dirs, r.filename);
+      if (!p) return fail("no EL file '" + r.filename + "' in the library");
+      auto l = proto::load_el(*p);
+      if (!l) return fail(l.diagnostics.str());
+      cmd.def = *l.value;
+      if (TaskState* t = find_task(task)) t->els.push_back(cmd.el);
+      el_defs_.emplace_back(std::make_pair(task, cmd.el), *cmd.def);
+    } else {
+      cmd.kind = ElCommand::Kind::Stop;
+      if (TaskState* t = find_task(task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), cmd.el), t->els.end());
+    }
+    emit(cmd.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, task, action,
+         cmd.def ? cmd.def->exe_filename : r.filename, "EL " + std::to_string(cmd.el));
+    els_->apply(cmd, [](Status) {});
+    return std::nullopt;
+  }
+  return fail("unknown command (expected addAction, removeAction, restartAction, addTask, removeTask, "
+              "pauseTask, resumeTask, addEL, removeEL or setPriority)");
+}
+
+void ActionPool::report_el_error(const ElContext& from, proto::Error error) {
+  record_error(from.task, from.action, error);
+  TaskState* t = find_task(from.task);
+  if (!t || t->finished()) return;
+  if (error.severity == proto::Severity::Recoverable) {
+    t->error = error;
+    pause_task(from.task);
+  } else {
+    finish_task(*t, TaskStatus::Failed, error);
+  }
+}
+
+// ---- queries --------------------------------------------------------------------------------
+
+std::optional<TaskInfo> ActionPool::task(Id id) const {
+  auto it = tasks_.find(id);
+  if (it == tasks_.end()) return std::nullopt;
+  const TaskState& t = *it->second;
+  TaskInfo info;
+  info.id = t.id;
+  info.name = t.def->name;
+  info.status = t.paused && !t.finished() ? TaskStatus::Paused : t.status;
+  info.priority = t.priority(config_.focus_bonus);
+  info.focused = t.focused;
+  info.set = static_cast<int>(t.next_set) - 1;
+  info.cycles = t.cycles;
+  for (const auto& a : actions_)
+    if (a->task == &t) info.actions.push_back(a->id);
+  std::sort(info.actions.begin(), info.actions.end());
+  info.els = t.els;
+  info.error = t.error;
+  info.placeholder = t.placeholder;
+  return info;
+}
+
+std::vector<TaskInfo> ActionPool::tasks() const {
+  std::vector<TaskInfo> out;
+  for (const auto& [id, t] : tasks_) out.push_back(*task(id));
+  return out;
+}
+
+std::optional<ActionInfo> ActionPool::action(Id id) const {
+  const PoolAction* a = find(id);
+  if (!a) return std::nullopt;
+  ActionInfo info;
+  info.id = a->id;
+  info.task = a->task->id;
+  info.name = a->def->name;
+  info.status = a->status;
+  info.priority = effective_priority(*a, loop_.now());
+  info.last_terms = a->last_terms;
+  info.failures = a->failures;
+  info.remote_pool = a->remote_pool;
+  info.remote = a->remote;
+  return info;
+}
+
+std::vector<ActionInfo> ActionPool::actions() const {
+  std::vector<Id> ids;
+  for (const auto& a : actions_) ids.push_back(a->id);
+  std::sort(ids.begin(), ids.end());
+  std::vector<ActionInfo> out;
+  for (Id id : ids) out.push_back(*action(id));
+  return out;
+}
+
+std::optional<ActionInfo> ActionPool::running() const {
+  if (!exec_) return std::nullopt;
+  return action(exec_->action);
+}
+
+}  // namespace actionpool::engine

@@ -1,0 +1,65 @@
+#include "actionpool/engine/pool_network.hpp"
+
+namespace actionpool::engine {
+
+void PoolNetwork::attach(ActionPool& pool) { pools_[pool.name()] = &pool; }
+void PoolNetwork::detach(const std::string& pool) { pools_.erase(pool); }
+void PoolNetwork::set_down(const std::string& pool, bool down) {
+  if (down) down_.insert(pool);
+  else down_.erase(pool);
+}
+bool PoolNetwork::is_up(const std::string& pool) const { return pools_.count(pool) && !down_.count(pool); }
+ActionPool* PoolNetwork::pool(const std::string& name) const {
+  auto it = pools_.find(name);
+  return it == pools_.end() ? nullptr : it->second;
+}
+
+void PoolNetwork::pause_robot() {
+  for (auto& [name, p] : pools_)
+    if (!down_.count(name)) p->pause();
+}
+void PoolNetwork::resume_robot() {
+  for (auto& [name, p] : pools_)
+    if (!down_.count(name)) p->resume();
+}
+
+void PoolNetwork::send(const RemoteRequest& request, std::function<void(Result<Id>)> accepted) {
+  ActionPool* from = pool(request.from_pool);
+  ActionPool* to = pool(request.to_pool);
+  if (!from) return;  // the sender is not attached: nobody to answer
+  if (!to || !is_up(request.to_pool)) {
+    const std::string why = to ? "is down" : "does not exist";
+    from->loop().post([accepted, why, request] {
+      accepted(proto::Error{"remote Action '" + request.action.name + "': pool '" + request.to_pool + "' " + why,
+                            proto::Severity::Fatal, "pool " + request.from_pool});
+    });
+    return;
+  }
+  to->loop().post([this, request, accepted] {
+    ActionPool* target = pool(request.to_pool);
+    ActionPool* origin = pool(request.from_pool);
+    Result<Id> r = target && is_up(request.to_pool)
+                       ? target->accept_remote(request)
+                       : Result<Id>(proto::Error{"pool '" + request.to_pool + "' is down", proto::Severity::Fatal,
+                                                 "pool " + request.from_pool});
+    if (origin) origin->loop().post([accepted, r] { accepted(r); });
+  });
+}
+
+void PoolNetwork::remove(const std::string& name, Id remote_action) {
+  ActionPool* p = pool(name);
+  if (!p || !is_up(name)) return;
+  p->loop().post([this, name, remote_action] {
+    if (ActionPool* q = pool(name); q && is_up(name)) q->remote_remove(remote_action);
+  });
+}
+
+void PoolNetwork::notify(const RemoteNotice& notice) {
+  ActionPool* p = pool(notice.to_pool);
+  if (!p || !is_up(notice.to_pool)) return;
+  p->loop().post([this, notice] {
+    if (ActionPool* q = pool(notice.to_pool); q && is_up(notice.to_pool)) q->remote_notice(notice);
+  });
+}
+
+}  // namespace actionpool::engine
