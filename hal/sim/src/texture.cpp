@@ -225,7 +225,7 @@ cv::Mat generate_silhouette(unsigned seed, int width_px, int height_px) {
   const int torso_half = cvRound(0.27 * w);
   const int limb = std::max(2, cvRound(0.11 * w));
   // Legs (slightly apart, a random stride), then torso, arms and head on top.
-  const double stride = rng.uniform(-0.08, 0.08) * w;
+  const double stride = rng.uniform(-0.05, 0.05) * w;
   for (int side = -1; side <= 1; side += 2) {
     const cv::Point hip(cvRound(cx + side * 0.12 * w), hip_y);
     const cv::Point foot(cvRound(cx + side * (0.16 * w) + side * stride), h - limb / 2 - 1);
