@@ -469,7 +469,7 @@ std::optional<Task> read_task(const ParsedXml& doc, Sink& sink, pugi::xml_node n
                           [](const TaskEntry& x) { return !x.filename.empty(); })) {
     e.error(nullptr, "none of the <Action> entries of <Task> names an Action file");
   }
-  for (std::size_t i = 1; i < t.entries.size(); ++i) {
+  for (std::size_t i = 1; i < t.entries.size() && !sink.had_errors(); ++i) {
     if (t.entries[i].order < t.entries[i - 1].order) {
       sink.warn(t.entries[i].line, "order " + std::to_string(t.entries[i].order) +
                                        " comes after order " + std::to_string(t.entries[i - 1].order) +

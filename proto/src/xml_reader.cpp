@@ -72,6 +72,39 @@ std::size_t start_tag_end(std::string_view text, std::size_t name_offset) {
   return std::string_view::npos;
 }
 
+// For a start/end tag mismatch: which element is open (deepest element on the partial tree's
+// last path whose start tag is not self-closing) and which end tag met it.
+// `text` is the unparsed source, `buffer` the in-place parsed copy the node names point into.
+std::string describe_mismatch(std::string_view text, const char* buffer, const pugi::xml_document& doc,
+                              std::ptrdiff_t offset, const auto& line_of_offset) {
+  pugi::xml_node open;
+  for (pugi::xml_node n = doc.document_element(); n;) {
+    const std::ptrdiff_t name_offset = n.name() - buffer;
+    const std::size_t end = name_offset >= 0 ? start_tag_end(text, static_cast<std::size_t>(name_offset))
+                                             : std::string_view::npos;
+    if (end == std::string_view::npos || end == 0 || text[end - 1] != '/') open = n;
+    pugi::xml_node last;
+    for (pugi::xml_node c = n.last_child(); c; c = c.previous_sibling()) {
+      if (c.type() == pugi::node_element) {
+        last = c;
+        break;
+      }
+    }
+    n = last;
+  }
+  if (!open) return {};
+  const int open_line = line_of_offset(open.name() - buffer);
+  const auto o = static_cast<std::size_t>(offset);
+  if (offset >= 2 && o < text.size() && text[o - 1] == '/' && text[o - 2] == '<') {
+    std::size_t e = o;
+    while (e < text.size() && text[e] != '>' && !std::isspace(static_cast<unsigned char>(text[e]))) ++e;
+    return "malformed XML: </" + std::string(text.substr(o, e - o)) + "> does not close <" +
+           open.name() + "> opened at line " + std::to_string(open_line);
+  }
+  return std::string("malformed XML: <") + open.name() + "> opened at line " +
+         std::to_string(open_line) + " is not closed before the end of the file";
+}
+
 }  // namespace
 
 // ---- Sink ----------------------------------------------------------------------------------
@@ -130,8 +163,9 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
   }
 
   std::string patched(text);
-  // Each round closes one unclosed <Target>; the bound only guards against surprises.
-  for (int round = 0; round < 1000; ++round) {
+  // Each round closes one unclosed <Target> (the thesis listing needs one); the bound keeps a
+  // hostile file with thousands of them from costing thousands of re-parses.
+  for (int round = 0; round < 16; ++round) {
     doc->buffer_ = patched;
     const pugi::xml_parse_result result =
         doc->doc_.load_buffer_inplace(doc->buffer_.data(), doc->buffer_.size(), pugi::parse_default,
@@ -151,7 +185,12 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
         }
       }
     }
-    sink.error(doc->line_of_offset(result.offset), describe(result));
+    std::string message;
+    if (result.status == pugi::status_end_element_mismatch) {
+      message = describe_mismatch(patched, doc->buffer_.data(), doc->doc_, result.offset,
+                                  [&](std::ptrdiff_t off) { return doc->line_of_offset(off); });
+    }
+    sink.error(doc->line_of_offset(result.offset), message.empty() ? describe(result) : message);
     return nullptr;
   }
 
@@ -199,28 +238,26 @@ int ParsedXml::line_of(pugi::xml_attribute attr, pugi::xml_node owner) const {
 
 Element::Element(const ParsedXml& doc, Sink& sink, pugi::xml_node node)
     : doc_(doc), sink_(sink), node_(node), line_(doc.line_of(node)) {
-  std::vector<std::string_view> seen;
+  std::unordered_set<std::string_view> seen;  // hash set: hostile files carry 100000s of attributes
   for (pugi::xml_attribute a : node_.attributes()) {
-    if (std::find(seen.begin(), seen.end(), std::string_view(a.name())) != seen.end()) {
+    if (!seen.insert(a.name()).second) {
       sink_.error(doc_.line_of(a, node_),
                   std::string("attribute '") + a.name() + "' of " + tag() + " is given twice");
     }
-    seen.emplace_back(a.name());
   }
 }
 
 Element::~Element() {
   for (pugi::xml_attribute a : node_.attributes()) {
-    if (std::find(read_.begin(), read_.end(), a.name()) == read_.end()) {
+    if (read_.insert(a.name()).second) {  // a duplicated unknown attribute is reported once
       sink_.warn(doc_.line_of(a, node_),
                  std::string("unknown attribute '") + a.name() + "' of " + tag() + " (ignored)");
-      read_.emplace_back(a.name());  // a duplicated unknown attribute is reported once
     }
   }
 }
 
 pugi::xml_attribute Element::get(const char* name) {
-  if (std::find(read_.begin(), read_.end(), name) == read_.end()) read_.emplace_back(name);
+  read_.insert(name);
   return node_.attribute(name);
 }
 

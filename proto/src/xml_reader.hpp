@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include "actionpool/proto/model.hpp"
@@ -96,7 +97,7 @@ class Element {
   Sink& sink_;
   pugi::xml_node node_;
   int line_;
-  std::vector<std::string> read_;
+  std::unordered_set<std::string_view> read_;  // attributes asked for (and unknowns reported)
 };
 
 // Shortens a quoted value for messages (a 10 MB attribute must not become a 10 MB diagnostic).
