@@ -448,6 +448,7 @@ std::optional<Task> read_task(const ParsedXml& doc, Sink& sink, pugi::xml_node n
   t.line = e.line();
   t.source_file = sink.file();
   t.name = e.text("name", true);
+  if (e.has("name") && t.name.empty()) e.error("name", "<Task> needs a non-empty 'name'");
   t.id = e.id("id");
   t.priority = e.number("priority").value_or(0);
   t.permanent = e.flag("permanent", false);
