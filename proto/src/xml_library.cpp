@@ -1,6 +1,7 @@
 // The library folders and resolving the files a Task, Action or EL names (thesis §6.2.1: "the
 // directory where the Task's XML file resides can be found on the basis of the common
 // configuration file").
+#include <cctype>
 #include <map>
 
 #include "xml_reader.hpp"
@@ -87,7 +88,20 @@ void resolve(ElDef& el, const Library& library, Diagnostics& diagnostics) {
   }
 }
 
+void check_worktasks(const Plan& plan, const std::string& file, const Library& library,
+                     Diagnostics& diagnostics) {
+  for (const PlanNode& node : plan.nodes) {
+    std::string category = node.category;
+    for (char& c : category) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (category != "worktask") continue;
+    // The aPlan interpreter's convention (services/engine worktask_library.cpp): <name>.xml.
+    locate(library, library.worktask_dirs, node.name + ".xml", "workTask file", file, node.line,
+           diagnostics);
+  }
+}
+
 void resolve(Action& action, const Library& library, Diagnostics& diagnostics) {
+  check_worktasks(action.plan, action.source_file, library, diagnostics);
   for (auto* list : {&action.el_start, &action.el_final}) {
     for (ElInteraction& in : *list) {
       if (in.kind != ElInteraction::Kind::Add) continue;

@@ -7,19 +7,6 @@
 
 namespace actionpool::cli {
 
-namespace {
-
-const char* kind_name(const proto::Document& doc) {
-  switch (doc.index()) {
-    case 0: return "Task";
-    case 1: return "Action";
-    case 2: return "EL";
-    default: return "aPlan";
-  }
-}
-
-}  // namespace
-
 int validate_files(std::span<const std::filesystem::path> files, const proto::Library& library,
                    std::ostream& out) {
   std::set<std::string> printed;  // an Action named by several Tasks reports its problems once
@@ -31,7 +18,11 @@ int validate_files(std::span<const std::filesystem::path> files, const proto::Li
       std::visit(
           [&](auto& doc) {
             using T = std::decay_t<decltype(doc)>;
-            if constexpr (!std::is_same_v<T, proto::Plan>) proto::resolve(doc, library, diagnostics);
+            if constexpr (std::is_same_v<T, proto::Plan>) {
+              proto::check_worktasks(doc, file.string(), library, diagnostics);
+            } else {
+              proto::resolve(doc, library, diagnostics);
+            }
           },
           *loaded.value);
     }
@@ -40,12 +31,7 @@ int validate_files(std::span<const std::filesystem::path> files, const proto::Li
       out << d.str() << '\n';
       (d.severity == proto::Diagnostic::Severity::Error ? errors : warnings) += 1;
     }
-    if (loaded && !diagnostics.has_errors()) {
-      ++valid;
-    } else if (loaded) {
-      out << file.string() << ": error: " << kind_name(*loaded.value)
-          << " is invalid: files it names are missing or invalid\n";
-    }
+    if (loaded && !diagnostics.has_errors()) ++valid;
   }
   const std::size_t invalid = files.size() - valid;
   out << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << valid

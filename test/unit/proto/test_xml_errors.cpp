@@ -60,6 +60,7 @@ TEST_CASE("each broken file is rejected with the right line and reason") {
       {"plan_no_final.xml", 3, "aPlan has no FINALSTATE node"},
       {"plan_if_one_exit.xml", 7, "node 1 (IF) needs both exits, FromPos 2 (true) and FromPos 3 (false); FromPos 3 is missing"},
       {"plan_duplicate_id.xml", 10, "SingleTask id 1 is used twice (first at line 7)"},
+      {"plan_missing_worktask.xml", 5, "workTask file \"NoSuchWorkTask.xml\" not found in "},
       {"plan_bad_variable.xml", 8, "value \"var_nope\" of Parameter 'sleepTime' of node 1 (PS_uTaskSleep) is neither a Double nor a plan variable"},
   };
   for (const Case& c : cases) {
@@ -225,4 +226,32 @@ TEST_CASE("files that cannot be read are errors naming the file") {
   CHECK(missing.diagnostics.items.at(0).str().find("no_such_file.xml: error: file not found") != std::string::npos);
   const auto dir = load_action(xml_test::data(""));
   CHECK_FALSE(dir);
+}
+
+TEST_CASE("a workTask node names <name>.xml in the workTask folders") {
+  auto plan_with = [](const std::string& name) {
+    return parse_plan("<Plan><SingleTask name='STARTSTATE' id='0'/>\n<SingleTask name='" + name +
+                          "' category='workTask' id='1'/><SingleTask name='FINALSTATE' id='2'/><Connections>"
+                          "<Connect From='0' To='1'/><Connect From='1' To='2'/></Connections></Plan>",
+                      "p.xml");
+  };
+  Library lib;
+  lib.worktask_dirs = {xml_test::data("")};
+  const auto missing = plan_with("Sub");
+  REQUIRE(missing);
+  Diagnostics d1;
+  check_worktasks(*missing.value, "p.xml", lib, d1);
+  REQUIRE(d1.items.size() == 1);
+  CHECK(d1.items[0].str().rfind("p.xml:2: error: workTask file \"Sub.xml\" not found in ", 0) == 0);
+  const auto present = plan_with("plan_no_start");  // data/plan_no_start.xml exists
+  REQUIRE(present);
+  Diagnostics d2;
+  check_worktasks(*present.value, "p.xml", lib, d2);
+  CHECK(d2.items.empty());
+  const auto hostile = plan_with("../../../etc/passwd");
+  REQUIRE(hostile);
+  Diagnostics d3;
+  check_worktasks(*hostile.value, "p.xml", lib, d3);
+  REQUIRE(d3.items.size() == 1);
+  CHECK(d3.items[0].message.find("path traversal") != std::string::npos);
 }

@@ -73,6 +73,11 @@ void resolve(Task& task, const Library& library, Diagnostics& diagnostics);
 void resolve(Action& action, const Library& library, Diagnostics& diagnostics);
 // Check that the files an EL's responses name (addAction, addTask, addEL) exist in the library.
 void resolve(ElDef& el, const Library& library, Diagnostics& diagnostics);
+// Check that every workTask node (category "WorkTask") of plan names a file <name>.xml in the
+// library's workTask folders; problems are reported at file and the node's line. resolve(Action&)
+// does this for the Action's aPlan.
+void check_worktasks(const Plan& plan, const std::string& file, const Library& library,
+                     Diagnostics& diagnostics);
 
 // Save in the same formats (undefined ids written as empty attributes; our additions only when set).
 std::string save_task(const Task& task);
