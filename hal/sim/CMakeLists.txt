@@ -3,6 +3,6 @@
 find_package(OpenCV REQUIRED core imgproc imgcodecs features2d calib3d)
 file(GLOB _sim_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 actionpool_library(sim SOURCES ${_sim_src}
-  PUBLIC_DEPS actionpool::hal_api Eigen3::Eigen ${OpenCV_LIBS}
+  PUBLIC_DEPS actionpool::hal_api actionpool::rtl actionpool::proto Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE_DEPS pugixml::pugixml)
 target_include_directories(actionpool_sim SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -59,6 +59,7 @@ struct PtuParams {
   double zoom_min = 1, zoom_max = 25;
   double pan_rate = 1.7, tilt_rate = 1.2;  // [rad/s]
   double zoom_rate = 8;                    // [zoom factor / s]
+  double mount_x = 0.0, mount_y = 0.0;     // pan axis on the base, robot frame [m]
 };
 
 struct CameraParams {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "actionpool/proto/error.hpp"
 #include "actionpool/proto/xml.hpp"
 #include "actionpool/rtl/line_map.hpp"
 #include "actionpool/rtl/roadmap.hpp"
@@ -24,8 +25,9 @@ struct Wall {
   double height = 2.5;
 };
 
-// A wall segment with a ground-truth texture (thesis §7.2.2): also an obstacle. Seen from the
-// room side (left of a→b), the texture's (0,0) is the top-left corner at `a`.
+// A wall segment with a ground-truth texture (thesis §7.2.2): also an obstacle. The textured front
+// faces the RIGHT of a→b: seen from the front, `a` is the left end and the texture's (0,0) is the
+// top-left corner above `a` (hal::wall_plane_between(a, b, bottom, top) gives the plane).
 struct WallSegment {
   long id = 0;
   std::string name;
