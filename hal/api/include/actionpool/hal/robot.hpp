@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "actionpool/hal/image_store.hpp"
 #include "actionpool/hal/resource.hpp"
 #include "actionpool/hal/sensors.hpp"
 
@@ -47,6 +48,11 @@ class Robot {
   virtual Bumper* bumper() = 0;
   virtual Speaker* speaker() = 0;
   virtual WorldAccess* world() = 0;
+  // Images the uTasks of this robot share by handle (TakeImage -> StitchImages / StoreTexture).
+  virtual ImageStore& images() { return images_; }
+
+ private:
+  ImageStore images_;
 };
 
 }  // namespace actionpool::hal

@@ -2,6 +2,7 @@
 // Sensor and actuator interfaces of the HAL (SPEC §6). Data types are plain structs so no
 // third-party type crosses a public header; drivers (simulator or hardware) implement them.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,10 +58,22 @@ class Laser {
   virtual LaserScan scan() const = 0;  // the latest scan
 };
 
+// Where the camera sits and what it sees, for uTasks that plan views (look-at, wall shots).
+struct CameraGeometry {
+  int width = 640, height = 480;
+  double hfov_wide = 0.785;           // horizontal field of view at zoom 1 [rad]
+  double height_above_floor = 1.0;    // optical centre [m]
+  Pose2 ptu_in_robot;                 // pan axis on the base
+  double hfov(double zoom) const {    // 2 atan(tan(hfov_wide / 2) / zoom)
+    return 2 * std::atan(std::tan(hfov_wide / 2) / (zoom > 0 ? zoom : 1));
+  }
+};
+
 class Camera {
  public:
   virtual ~Camera() = default;
   virtual Image capture() = 0;  // render / grab a frame from the current PTU state
+  virtual CameraGeometry geometry() const { return {}; }
 };
 
 class Bumper {
