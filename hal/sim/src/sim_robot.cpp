@@ -69,7 +69,9 @@ SimRobot::SimRobot(World world, SimRobotParams params, hal::EventLoop& loop)
       camera_(*sim_),
       speaker_(loop, params_.speech_dir, params_.speech_to_stderr) {
   const double r = params_.sim.platform.radius + params_.planning_margin;
-  auto planner = std::make_shared<rtl::Planner>(sim_->world().line_map(r + 0.1), sim_->world().roadmap, r);
+  // The planner's map: walls, wall segments and the footprints of furniture (static obstacles).
+  auto planner = std::make_shared<rtl::Planner>(rtl::LineMap(sim_->world().obstacle_segments(), r + 0.1),
+                                                sim_->world().roadmap, r);
   base_ = std::make_unique<rtl::BaseResource>(loop, dev_->motion, std::move(planner), params_.base, world_);
   ptu_ = std::make_unique<rtl::PtuResource>(loop, dev_->ptu, &dev_->loc, params_.ptu, world_);
   sim_->start();

@@ -1,0 +1,29 @@
+#pragma once
+// A top view of a world as a picture (`actionpool sim render`, docs): walls, wall segments
+// (coloured, labelled, with an arrow on their textured side), the roadmap, named free locations,
+// objects, humans at a given time and the robot. Map x to the right, y up; 1 m scale bar.
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "actionpool/hal/sensors.hpp"
+#include "actionpool/sim/simulator.hpp"
+#include "actionpool/sim/world.hpp"
+
+namespace actionpool::sim {
+
+struct MapRenderOptions {
+  int width_px = 900;                  // image width; height follows the world's aspect ratio
+  bool labels = true;
+  bool roadmap = true;
+  double human_time = -1;              // draw humans where their scripts put them at this time; <0: at their start
+  std::optional<hal::Pose2> robot;     // robot pose to draw, with
+  double robot_radius = 0.23;
+  std::vector<Vec2> path;              // a path being driven, drawn over the roadmap
+  std::string title;
+};
+
+cv::Mat render_map(const World& world, const MapRenderOptions& options = {});
+
+}  // namespace actionpool::sim
