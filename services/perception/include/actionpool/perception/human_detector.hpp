@@ -1,0 +1,62 @@
+#pragma once
+// The laser human detector perception agent (thesis Algorithm 3, Ch. 7.1.2): each new scan is
+// segmented, leg-like clusters are picked by the leg heuristics, the HumanTracker pairs them into
+// humans, and every confirmed human is written to the sink as a "human" observation keyed
+// "laser_humans/<track id>", with position covariance, velocity and existence probability.
+#include <string>
+
+#include "actionpool/hal/sensors.hpp"
+#include "actionpool/perception/human_tracker.hpp"
+#include "actionpool/perception/leg_detector.hpp"
+#include "actionpool/perception/observation_sink.hpp"
+#include "actionpool/perception/perception_agent.hpp"
+#include "actionpool/perception/scan_segmentation.hpp"
+
+namespace actionpool::perception {
+
+struct HumanDetectorParams {
+  SegmentationParams segmentation;
+  LegHeuristics legs;
+  HumanTrackerParams tracker;
+  double human_height = 1.7;  // z of the reported centre is half of it
+  double occlusion_margin = 0.3;  // [m] a track behind a return this much nearer was occluded
+};
+
+// One scan through the whole pipeline, without a sink: the detector's pure core.
+class HumanDetectorCore {
+ public:
+  explicit HumanDetectorCore(HumanDetectorParams params = {});
+  void process(const hal::LaserScan& scan);
+  void reset() { tracker_.reset(); }
+  const HumanTracker& tracker() const { return tracker_; }
+  const std::vector<LegCandidate>& last_legs() const { return legs_; }
+  const HumanDetectorParams& params() const { return p_; }
+
+ private:
+  HumanDetectorParams p_;
+  HumanTracker tracker_;
+  std::vector<LegCandidate> legs_;
+};
+
+class LaserHumanDetector final : public PerceptionAgent {
+ public:
+  LaserHumanDetector(hal::Laser& laser, ObservationSink& sink, HumanDetectorParams params = {}, double period = 0.1);
+  const HumanDetectorCore& core() const { return core_; }
+  std::uint64_t scans() const { return scans_; }
+  static std::string track_key(int track_id) { return "laser_humans/" + std::to_string(track_id); }
+
+ protected:
+  std::optional<proto::Error> on_start(double now) override;
+  std::optional<proto::Error> on_step(double now) override;
+
+ private:
+  ObjectObservation observation(const HumanTrack& track, double stamp, bool ended) const;
+
+  hal::Laser& laser_;
+  ObservationSink& sink_;
+  HumanDetectorCore core_;
+  std::optional<double> last_stamp_;
+  std::uint64_t scans_ = 0;
+};
+
+}  // namespace actionpool::perception

@@ -1,0 +1,160 @@
+#include "actionpool/perception/object_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cv_image.hpp"
+#include "object_model_impl.hpp"
+
+namespace actionpool::perception {
+
+std::variant<ImageFeatures, proto::Error> ImageFeatures::extract(const hal::Image& image, int max_features) {
+  if (auto why = detail::check_image(image))
+    return proto::Error{"camera frame: " + *why, proto::Severity::Recoverable, "object search"};
+  cv::Mat grey;
+  cv::cvtColor(detail::view(image), grey, cv::COLOR_BGR2GRAY);
+  auto impl = std::make_shared<Impl>();
+  cv::SIFT::create(std::max(0, max_features))->detectAndCompute(grey, cv::noArray(), impl->keypoints, impl->descriptors);
+  return ImageFeatures(std::move(impl));
+}
+
+std::size_t ImageFeatures::size() const { return impl_->keypoints.size(); }
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+SearchResult find_object(const ObjectModel& model, const ImageFeatures& features, const hal::Image& image,
+                         const SearchParams& params) {
+  const auto& m = model.impl();
+  const auto& f = features.impl();
+  if (!(image.hfov > 0 && image.hfov < 3.1)) return SearchMiss{"camera frame has hfov " + std::to_string(image.hfov)};
+  if (f.descriptors.empty() || m.descriptors.empty()) return SearchMiss{"no features in the frame"};
+
+  // Ratio test against the nearest entry of a *different* reference point: a point's view
+  // alternatives are not rivals.
+  cv::BFMatcher matcher(cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(f.descriptors, m.descriptors, knn, 6);
+  std::vector<int> best_for_point(m.points.size(), -1);
+  std::vector<float> best_dist(m.points.size(), 1e30f);
+  for (std::size_t q = 0; q < knn.size(); ++q) {
+    const auto& cand = knn[q];
+    if (cand.empty()) continue;
+    const int point = m.owner[static_cast<std::size_t>(cand[0].trainIdx)];
+    float second = -1;
+    for (std::size_t k = 1; k < cand.size(); ++k)
+      if (m.owner[static_cast<std::size_t>(cand[k].trainIdx)] != point) {
+        second = cand[k].distance;
+        break;
+      }
+    if (second >= 0 && !(cand[0].distance < params.ratio * second)) continue;
+    const auto p = static_cast<std::size_t>(point);
+    if (cand[0].distance < best_dist[p]) {  // one image feature per reference point
+      best_dist[p] = cand[0].distance;
+      best_for_point[p] = static_cast<int>(q);
+    }
+  }
+  std::vector<cv::Point2f> ref, img;
+  std::vector<double> ratio;
+  for (std::size_t p = 0; p < m.points.size(); ++p) {
+    if (best_for_point[p] < 0) continue;
+    const auto& kp = f.keypoints[static_cast<std::size_t>(best_for_point[p])];
+    ref.push_back(m.points[p]);
+    img.push_back(kp.pt);
+    ratio.push_back(kp.size / m.sizes[p]);
+  }
+  const int matches = static_cast<int>(ref.size());
+  if (matches < std::max(4, params.min_inliers))
+    return SearchMiss{std::to_string(matches) + " matches, " + std::to_string(params.min_inliers) + " needed", matches, 0};
+
+  std::vector<unsigned char> mask;
+  cv::Mat Hm = cv::findHomography(ref, img, cv::RANSAC, params.ransac_px, mask, 2000, 0.995);
+  if (Hm.empty()) return SearchMiss{"no homography fits the matches", matches, 0};
+  const cv::Matx33d H(Hm);
+  std::vector<double> in_ratio;
+  double reproj_ss = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    if (!mask[i]) continue;
+    in_ratio.push_back(ratio[i]);
+    const cv::Vec3d q = H * cv::Vec3d(ref[i].x, ref[i].y, 1);
+    const double du = q[0] / q[2] - img[i].x, dv = q[1] / q[2] - img[i].y;
+    reproj_ss += du * du + dv * dv;
+  }
+  const int inliers = static_cast<int>(in_ratio.size());
+  if (inliers < params.min_inliers)
+    return SearchMiss{std::to_string(inliers) + " RANSAC inliers, " + std::to_string(params.min_inliers) + " needed", matches, inliers};
+
+  // The picture must map to a convex quad of the same orientation (a real view of a plane).
+  std::vector<cv::Point2f> corners{{0, 0}, {static_cast<float>(m.width), 0},
+                                   {static_cast<float>(m.width), static_cast<float>(m.height)},
+                                   {0, static_cast<float>(m.height)}};
+  std::vector<cv::Point2f> quad;
+  cv::perspectiveTransform(corners, quad, Hm);
+  if (!cv::isContourConvex(quad) || cv::contourArea(quad, true) <= 0)
+    return SearchMiss{"the homography folds the object picture (a false match)", matches, inliers};
+
+  // Thesis Ch. 7.1.2: distance from the average ratio of the matched feature scales to the
+  // reference scales (the median here: robust to a wrong octave). The picture spans width_m at
+  // depth Z as fx * width_m / Z pixels, so Z = fx * width_m / (picture width * ratio).
+  const double s = median(in_ratio);
+  std::vector<double> dev;
+  for (double r : in_ratio) dev.push_back(std::abs(r - s));
+  const double s_sd = 1.4826 * median(dev);
+  const double fx = image.width / 2.0 / std::tan(image.hfov / 2);
+  const double Z = fx * m.width_m / (m.width * s);
+  const double rel_var = (s_sd * s_sd) / (s * s) / inliers + params.depth_floor * params.depth_floor;
+
+  // Bearing: the picture's centre through the homography, plus the PTU angles and robot pose.
+  const cv::Vec3d c = H * cv::Vec3d(m.width / 2.0, m.height / 2.0, 1);
+  const double u = c[0] / c[2], v = c[1] / c[2];
+  const double cx = image.width / 2.0, cy = image.height / 2.0;
+  const double yaw = image.robot_pose.theta + image.pan, pitch = image.tilt;
+  const Eigen::Vector3d fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  const Eigen::Vector3d left(-std::sin(yaw), std::cos(yaw), 0);
+  const Eigen::Vector3d up(-std::sin(pitch) * std::cos(yaw), -std::sin(pitch) * std::sin(yaw), std::cos(pitch));
+  const double a = -(u - cx) / fx, b = -(v - cy) / fx;  // image x right, y down; square pixels
+  const Eigen::Vector3d ray = fwd + a * left + b * up;  // unit depth along the optical axis
+  const double ct = std::cos(image.robot_pose.theta), st = std::sin(image.robot_pose.theta);
+  const Eigen::Vector3d cam(image.robot_pose.x + ct * params.mount_x - st * params.mount_y,
+                            image.robot_pose.y + st * params.mount_x + ct * params.mount_y, image.camera_height);
+  const Eigen::Vector3d pos = cam + Z * ray;
+
+  // Covariance: depth along the ray, image-centre uncertainty across it.
+  const double var_px = reproj_ss / inliers / inliers + params.pixel_floor * params.pixel_floor;
+  const double var_Z = Z * Z * rel_var;
+  const Eigen::Matrix3d C = var_Z * ray * ray.transpose() +
+                            (Z / fx) * (Z / fx) * var_px * (left * left.transpose() + up * up.transpose());
+
+  ObjectSighting out;
+  out.matches = matches;
+  out.inliers = inliers;
+  out.scale_ratio = s;
+  out.scale_ratio_sd = s_sd;
+  out.u = u;
+  out.v = v;
+  out.depth = Z;
+  out.depth_var = var_Z;
+  out.bearing = std::atan2(ray.y(), ray.x());
+  out.elevation = std::atan2(ray.z(), ray.head<2>().norm());
+  out.x = pos.x();
+  out.y = pos.y();
+  out.z = pos.z();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out.covariance[static_cast<std::size_t>(i * 3 + j)] = C(i, j);
+  return out;
+}
+
+}  // namespace actionpool::perception
