@@ -309,6 +309,7 @@ class Compiler {
     struct Exit {
       int pos, to, line;
     };
+    const std::size_t errors_before = errors_.size();
     std::vector<std::vector<Exit>> exits(out.nodes.size());
     for (const auto& c : plan.connections) {
       auto from = index.find(c.from), to = index.find(c.to);
@@ -369,7 +370,9 @@ class Compiler {
       out.start = -1;
       return;
     }
-    // FINALSTATE must be reachable, or the plan could only end by abort.
+    // FINALSTATE must be reachable, or the plan could only end by abort. (Not checked over broken
+    // exits: that would only repeat the error above.)
+    if (errors_.size() != errors_before) return;
     std::vector<bool> seen(out.nodes.size(), false);
     std::vector<int> todo{out.start};
     bool final_reached = false;

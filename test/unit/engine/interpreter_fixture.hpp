@@ -16,6 +16,17 @@
 #include "actionpool/utasks/basic_utasks.hpp"
 #include "test_robot.hpp"
 
+namespace doctest {
+template <>
+struct StringMaker<std::vector<std::string>> {
+  static String convert(const std::vector<std::string>& v) {
+    std::string out = "{";
+    for (const auto& s : v) out += (out.size() > 1 ? ", \"" : "\"") + s + "\"";
+    return (out + "}").c_str();
+  }
+};
+}  // namespace doctest
+
 namespace aptest {
 
 using namespace actionpool;
