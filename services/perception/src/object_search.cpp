@@ -8,6 +8,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "actionpool/hal/camera_model.hpp"
 #include "cv_image.hpp"
 #include "object_model_impl.hpp"
 
@@ -113,30 +114,27 @@ SearchResult find_object(const ObjectModel& model, const ImageFeatures& features
   std::vector<double> dev;
   for (double r : in_ratio) dev.push_back(std::abs(r - s));
   const double s_sd = 1.4826 * median(dev);
-  const double fx = image.width / 2.0 / std::tan(image.hfov / 2);
+  const hal::CameraModel cam = hal::camera_model(image);  // the one pinhole model (hal)
+  const double fx = cam.fx();
   const double Z = fx * m.width_m / (m.width * s);
   const double rel_var = (s_sd * s_sd) / (s * s) / inliers + params.depth_floor * params.depth_floor;
 
   // Bearing: the picture's centre through the homography, plus the PTU angles and robot pose.
   const cv::Vec3d c = H * cv::Vec3d(m.width / 2.0, m.height / 2.0, 1);
   const double u = c[0] / c[2], v = c[1] / c[2];
-  const double cx = image.width / 2.0, cy = image.height / 2.0;
-  const double yaw = image.robot_pose.theta + image.pan, pitch = image.tilt;
-  const Eigen::Vector3d fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
-  const Eigen::Vector3d left(-std::sin(yaw), std::cos(yaw), 0);
-  const Eigen::Vector3d up(-std::sin(pitch) * std::cos(yaw), -std::sin(pitch) * std::sin(yaw), std::cos(pitch));
-  const double a = -(u - cx) / fx, b = -(v - cy) / fx;  // image x right, y down; square pixels
-  const Eigen::Vector3d ray = fwd + a * left + b * up;  // unit depth along the optical axis
-  const double ct = std::cos(image.robot_pose.theta), st = std::sin(image.robot_pose.theta);
-  const Eigen::Vector3d cam(image.robot_pose.x + ct * params.mount_x - st * params.mount_y,
-                            image.robot_pose.y + st * params.mount_x + ct * params.mount_y, image.camera_height);
-  const Eigen::Vector3d pos = cam + Z * ray;
+  const auto R = cam.rotation();  // rows: right, down, forward
+  const Eigen::Vector3d right(R[0], R[1], R[2]), down(R[3], R[4], R[5]), fwd(R[6], R[7], R[8]);
+  const auto r = cam.ray(u, v);
+  Eigen::Vector3d ray(r[0], r[1], r[2]);
+  ray /= ray.dot(fwd);  // unit depth along the optical axis
+  const Eigen::Vector3d centre(cam.position[0], cam.position[1], cam.position[2]);
+  const Eigen::Vector3d pos = centre + Z * ray;
 
   // Covariance: depth along the ray, image-centre uncertainty across it.
   const double var_px = reproj_ss / inliers / inliers + params.pixel_floor * params.pixel_floor;
   const double var_Z = Z * Z * rel_var;
   const Eigen::Matrix3d C = var_Z * ray * ray.transpose() +
-                            (Z / fx) * (Z / fx) * var_px * (left * left.transpose() + up * up.transpose());
+                            (Z / fx) * (Z / fx) * var_px * (right * right.transpose() + down * down.transpose());
 
   ObjectSighting out;
   out.matches = matches;

@@ -20,7 +20,6 @@ struct SearchParams {
   int min_inliers = 10;        // RANSAC inliers needed to accept a sighting
   double ransac_px = 5.0;
   int max_image_features = 0;  // 0 = all
-  double mount_x = 0, mount_y = 0;  // camera optical centre in the robot frame [m]
   double depth_floor = 0.03;   // relative depth std never below this (model error)
   double pixel_floor = 1.0;    // [px] image-centre std never below this
 };
@@ -55,7 +54,7 @@ struct SearchMiss {
 
 using SearchResult = std::variant<ObjectSighting, SearchMiss>;
 
-// `image` supplies the camera's pose (robot pose, pan, tilt, height) and field of view.
+// `image` supplies the camera (hal::camera_model: robot pose, PTU mounting, pan, tilt, height, hfov).
 SearchResult find_object(const ObjectModel& model, const ImageFeatures& features, const hal::Image& image,
                          const SearchParams& params = {});
 
