@@ -123,8 +123,9 @@ Twist Avoidance::update(const hal::LaserScan& scan, const Twist& wish, double no
   const double speed = std::hypot(wish.vx, wish.vy);
   const bool moving = speed > 1e-3;
   const double phi = moving ? std::atan2(wish.vy, wish.vx) : 0.0;
-  const double horizon = std::min(5.0, goal_distance);
-  const double ahead = map_.free_ahead(phi, R, p_.corridor_margin, horizon);
+  // An obstacle beyond the goal is no reason to slow down: the robot stops before it.
+  const double seen = map_.free_ahead(phi, R, p_.corridor_margin, 5.0);
+  const double ahead = seen > goal_distance ? 5.0 : seen;
   const double front = map_.clearance(phi, 90 * kDeg, R);
   free_ahead_ = ahead;
 

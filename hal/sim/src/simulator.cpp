@@ -125,6 +125,7 @@ Simulator::Simulator(World world, SimParams params, hal::EventLoop& loop)
   pose_ = params_.start;
   odom_ = pose_;
   time_ = t0_ = loop_.now();
+  last_human_update_ = time_;
   next_scan_ = time_;
   update_humans();
   scan_ = scan_now();
@@ -160,8 +161,29 @@ double Simulator::gauss(double sigma) {
 }
 
 void Simulator::update_humans() {
-  humans_.clear();
-  for (const auto& h : world_.humans) humans_.push_back(human_at(h, time_));
+  const std::size_t n = world_.humans.size();
+  if (human_clock_.size() != n) human_clock_.assign(n, time_);
+  const Vec2 robot{pose_.x, pose_.y};
+  humans_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& h = world_.humans[i];
+    const double dt = std::max(0.0, time_ - last_human_update_);
+    HumanState next = human_at(h, human_clock_[i] + dt);
+    // A walking human whose next step would bring a leg within 0.15 m of the robot, ahead of them,
+    // waits instead (people do not walk into robots).
+    bool blocked = false;
+    if (next.present && next.speed > 0) {
+      const Vec2 fwd{std::cos(next.heading), std::sin(next.heading)};
+      const Vec2 to_robot = robot - next.body;
+      const double ahead = to_robot.dot(fwd);
+      for (const auto& l : next.legs)
+        blocked = blocked || (ahead > 0 && distance(l, robot) - h.leg_radius - params_.platform.radius < 0.15);
+    }
+    if (blocked && humans_[i].present) continue;  // keep the previous state and clock
+    human_clock_[i] += dt;
+    humans_[i] = next;
+  }
+  last_human_update_ = time_;
 }
 
 double Simulator::clearance_at(Vec2 p) const {
@@ -221,6 +243,11 @@ void Simulator::move_robot(double dt) {
   if (contact && !contact_) ++collisions_;
   contact_ = contact;
   min_clearance_ = std::min(min_clearance_, clear_now);
+  {
+    double st = 1e18;
+    for (const auto& sg : static_segments_) st = std::min(st, rtl::point_segment_distance_sq({pose_.x, pose_.y}, sg.a, sg.b));
+    min_static_clearance_ = std::min(min_static_clearance_, std::sqrt(st) - p.radius);
+  }
   for (const auto& h : humans_) {
     if (!h.present) continue;
     for (const auto& l : h.legs)

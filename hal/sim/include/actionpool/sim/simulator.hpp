@@ -97,7 +97,9 @@ struct HumanState {
   unsigned picture_seed = 1;
 };
 
-// Ground-truth pose of a scripted human at time t (pure; used by the simulator and tests).
+// Ground-truth pose of a scripted human at script time t (pure; used by the simulator and tests).
+// In the simulator a human's script time stands still while the robot blocks the way ahead
+// (people do not walk through robots), so it equals robot time only until the first encounter.
 HumanState human_at(const HumanScript& script, double t);
 
 class Simulator {
@@ -147,6 +149,7 @@ class Simulator {
   // --- statistics for tests and benchmarks ---
   double min_clearance() const { return min_clearance_; }   // robot disc to nearest obstacle surface
   double min_human_clearance() const { return min_human_clearance_; }
+  double min_static_clearance() const { return min_static_clearance_; }  // to walls and furniture
   int collisions() const { return collisions_; }            // steps that began a contact
   // Called after every step (trajectory recording, controllers that want the sim rate).
   void on_step(std::function<void()> fn) { step_hooks_.push_back(std::move(fn)); }
@@ -159,7 +162,7 @@ class Simulator {
   std::vector<rtl::Segment> static_segments_;
   std::mt19937_64 rng_;
   hal::EventLoop::TimerId timer_ = 0;
-  double t0_ = 0, time_ = 0;
+  double t0_ = 0, time_ = 0, last_human_update_ = 0;
   std::uint64_t steps_ = 0;
   double next_scan_ = 0;
 
@@ -169,7 +172,8 @@ class Simulator {
   std::vector<HumanState> humans_;
   hal::LaserScan scan_;
   bool contact_ = false;
-  double min_clearance_ = 1e9, min_human_clearance_ = 1e9;
+  double min_clearance_ = 1e9, min_human_clearance_ = 1e9, min_static_clearance_ = 1e9;
+  std::vector<double> human_clock_;  // per human: script time (stands still while blocked)
   int collisions_ = 0;
   std::vector<std::function<void()>> step_hooks_;
 
