@@ -69,8 +69,6 @@ struct ActionPool::PoolAction {
   ActionStatus status = ActionStatus::Waiting;
   std::optional<double> own_priority;
   double added_at = 0;
-  double waiting_since = 0;
-  double aging_frozen = 0;
   int set_gen = -1;  // -1: not part of a tPlan set (EL-added, placeholder)
   int order = 0;
   DefStats* stats = nullptr;
@@ -172,9 +170,10 @@ ActionPool::TaskState* ActionPool::find_task(Id task) {
 
 double ActionPool::effective_priority(const PoolAction& a, double now) const {
   const double base = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
-  const bool running = exec_ && exec_->action == a.id;
-  const double aging = running ? a.aging_frozen : config_.aging_rate * std::max(0.0, now - a.waiting_since);
-  return base + aging;
+  // Aging counts from when the Action entered the pool, also while it runs and across
+  // interruptions: the running Action then never falls behind younger ones by aging alone, so
+  // aging cannot make the pool thrash.
+  return base + config_.aging_rate * std::max(0.0, now - a.added_at);
 }
 
 double ActionPool::t_ave() const { return std::max(reservation_stat_.mean, config_.t_ave_min); }
@@ -272,7 +271,7 @@ Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const prot
   a->task = &task;
   a->def = def;
   a->own_priority = priority;
-  a->added_at = a->waiting_since = loop_.now();
+  a->added_at = loop_.now();
   a->set_gen = set_gen;
   a->stats = &def_stats(*def);
   // Parameters, most specific last: Task parameters, the entry's, the Task's targets, then what
@@ -709,7 +708,6 @@ void ActionPool::start(PoolAction& a) {
     exec_->expected_tr = a.last_terms->t_r;
     exec_->expected_vr = a.last_terms->v_r;
   }
-  a.aging_frozen = config_.aging_rate * std::max(0.0, now - a.waiting_since);
   ++a.stats->selected;
   TaskState& task = *a.task;
   if (!task.focused) {  // focus: stick to what was started (thesis §5.2)
@@ -912,7 +910,6 @@ void ActionPool::undo_running(const std::string& why) {
   PoolAction* a = find(id);
   if (!a) return;
   a->status = ActionStatus::Waiting;  // back in the pool, unchanged: restarts from its reservation
-  a->waiting_since = loop_.now();
   a->remote_id = 0;
   emit(EventKind::Interrupted, a->task->id, id, a->def->name, why);
   if (a->task->origin && a->task->origin->kind != proto::RemoteKind::Unmonitored && remote_)
@@ -935,7 +932,6 @@ void ActionPool::handle_error(Id id, proto::Error error) {
   if (a->remote_id && remote_ && a->remote == proto::RemoteKind::Mutual) remote_->remove(a->remote_pool, a->remote_id);
   a->remote_id = 0;
   a->status = ActionStatus::Waiting;
-  a->waiting_since = loop_.now();
   TaskState& task = *a->task;
   if (error.severity == proto::Severity::Recoverable) {
     // Recoverable: the Task is paused with its error until a user fixes it and resumes.
