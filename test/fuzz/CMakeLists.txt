@@ -1,0 +1,24 @@
+# libFuzzer targets (SPEC §9 "the parsers are fuzzed"). Wired from test/CMakeLists.txt with
+#   if(ACTIONPOOL_BUILD_FUZZ) add_subdirectory(fuzz) endif()
+# and needs clang:
+#   cmake --build build-fuzz --target fuzz_xml
+#   build-fuzz/fuzz/fuzz_xml -max_total_time=60 -max_len=4096 <scratch dir> test/fuzz/proto/corpus
+# (the scratch dir first: libFuzzer writes new inputs into the first corpus folder).
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(STATUS "fuzz targets need clang (-fsanitize=fuzzer); skipped")
+  return()
+endif()
+
+function(actionpool_fuzz name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE actionpool::warnings ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endfunction()
+
+# The loader itself must be instrumented too, so fuzz_xml compiles proto's XML sources directly.
+file(GLOB _proto_xml_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/proto/src/*.cpp)
+actionpool_fuzz(fuzz_xml SOURCES proto/fuzz_xml.cpp ${_proto_xml_src} LIBS pugixml::pugixml nlohmann_json::nlohmann_json)
+target_include_directories(fuzz_xml PRIVATE ${PROJECT_SOURCE_DIR}/proto/include)

@@ -1,0 +1,16 @@
+<Action name="MissingEl" objectID="1" id="" taskID="" priority="" lambda="0.1" time="1, 0"
+        description="broken on purpose (test/unit/proto)" version="1">
+  <ELfinal>
+    <ADD taskID="0" actionID="0" EL_ID="2" filename="NoSuchEL.xml"/>
+  </ELfinal>
+  <Plan>
+    <Parameter type="Double" value="1.0" name="var_t" description=""/>
+    <SingleTask name="STARTSTATE" category="FlowControl" id="0" priority="" description="">
+    </SingleTask>
+    <SingleTask name="FINALSTATE" category="FlowControl" id="1" priority="" description="">
+    </SingleTask>
+    <Connections>
+    <Connect From="0" FromPos="3" To="1" ToPos="1"/>
+    </Connections>
+  </Plan>
+</Action>
