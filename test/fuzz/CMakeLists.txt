@@ -1,6 +1,7 @@
 # libFuzzer targets (SPEC §9 "the parsers are fuzzed"). Wired from test/CMakeLists.txt with
 #   if(ACTIONPOOL_BUILD_FUZZ) add_subdirectory(fuzz) endif()
 # and needs clang:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DACTIONPOOL_BUILD_FUZZ=ON
 #   cmake --build build-fuzz --target fuzz_xml
 #   build-fuzz/fuzz/fuzz_xml -max_total_time=60 -max_len=4096 <scratch dir> test/fuzz/proto/corpus
 # (the scratch dir first: libFuzzer writes new inputs into the first corpus folder).
