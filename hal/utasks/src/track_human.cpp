@@ -49,13 +49,15 @@ class TrackHuman final : public hal::UTask {
       if (gone(now)) return Step::done();
       return from_error("TrackHuman", *driver_.error());
     }
-    // Re-aim every period: a reservation that has reached the human ends, the next follows it.
-    if (!driver_.active()) {
+    // Re-aim every period: a reservation that has reached the human ends, the next one (not
+    // before the period is up, so an aimed PTU does not spin in zero time) follows it.
+    if (!driver_.active() && now >= next_aim_) {
       hal::Target t;
       t.object_id = human_;
       driver_.begin(*ptu_, t, ctx);
+      next_aim_ = now + period_;
     }
-    return Step::running(std::min(end_, now + period_));
+    return Step::running(std::min(end_, driver_.active() ? now + period_ : next_aim_));
   }
   void pause(hal::UTaskContext&) override { driver_.cancel(); }  // hold the PTU where it is
   void resume(hal::UTaskContext&) override {}                  // the next step re-aims
@@ -65,7 +67,7 @@ class TrackHuman final : public hal::UTask {
   hal::Resource* ptu_ = nullptr;
   hal::WorldAccess* world_ = nullptr;
   hal::Id human_ = 0;
-  double lost_after_ = 2, period_ = 0.2, start_ = 0, end_ = 0;
+  double lost_after_ = 2, period_ = 0.2, start_ = 0, end_ = 0, next_aim_ = 0;
   ReservationDriver driver_;
 
   bool gone(double now) const {

@@ -1,6 +1,7 @@
 # One doctest executable per test_*.cpp file in this folder (utasks_test_<topic>).
+# actionpool::sim: the HAL uTask tests render with the simulated camera and run on SimRobot.
 set(_libs)
-foreach(_lib actionpool::utasks)
+foreach(_lib actionpool::utasks actionpool::sim)
   if(TARGET ${_lib})
     list(APPEND _libs ${_lib})
   endif()
