@@ -79,7 +79,7 @@ TEST_CASE("two walking humans crossing among furniture are tracked") {
   const auto& s = run.score;
   MESSAGE("synthetic crossing: mean_error_m=" << s.mean_error() << " max_error_m=" << s.max_error
                                              << " recall=" << s.recall() << " id_switches=" << s.id_switches
-                                             << " false_positives_per_frame=" << s.fp_per_frame()
+                                             << " false_positives_per_frame=" << s.fp_per_frame() << " stale_per_frame=" << s.stale_per_frame()
                                              << " frames=" << s.frames);
   CHECK(s.mean_error() < 0.12);
   CHECK(s.recall() > 0.9);

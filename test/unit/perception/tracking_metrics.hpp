@@ -2,6 +2,8 @@
 // Test support: scores a human tracker against ground truth frame by frame (CLEAR-MOT style).
 // Each frame, truths and confirmed tracks are matched by the Hungarian method within `gate`;
 // a truth whose matched track id differs from the id it had before counts an identity switch.
+// A false positive is a confirmed track that a detection supports this frame but that is near no
+// human; a coasting track (reported as a miss) that drifted away is counted apart as stale.
 #include <map>
 #include <vector>
 
@@ -17,13 +19,15 @@ struct TrackingScore {
   int truth_instances = 0;  // sum over frames of the humans in view
   int matched = 0;
   int misses = 0;
-  int false_positives = 0;  // confirmed tracks matched to no human
+  int false_positives = 0;  // confirmed tracks detected this frame, matched to no human
+  int stale = 0;            // confirmed tracks coasting (not detected this frame) far from any human
   int id_switches = 0;
   double error_sum = 0;
   double max_error = 0;
   double mean_error() const { return matched ? error_sum / matched : 0; }
   double recall() const { return truth_instances ? static_cast<double>(matched) / truth_instances : 0; }
   double fp_per_frame() const { return frames ? static_cast<double>(false_positives) / frames : 0; }
+  double stale_per_frame() const { return frames ? static_cast<double>(stale) / frames : 0; }
 };
 
 class TrackingScorer {
@@ -66,7 +70,7 @@ class TrackingScorer {
       if (used[j]) continue;
       bool near_human = false;
       for (const auto& p : elsewhere) near_human = near_human || (p - conf[j]->filter.position()).norm() < gate_;
-      if (!near_human) ++s_.false_positives;
+      if (!near_human) ++(conf[j]->updated_now ? s_.false_positives : s_.stale);
     }
   }
   const TrackingScore& score() const { return s_; }
