@@ -44,8 +44,13 @@ running() { [ -f "$data/postmaster.pid" ] && as_pg "$pgbin/pg_ctl" -D "$data" st
 
 url() { echo "postgresql://postgres@127.0.0.1:$(cat "$dir/port")/actionpool"; }
 
+# Two processes starting (or stopping) the same cluster at once would race on initdb and the
+# port: serialise them on a lock file in DIR (the server itself must not inherit the lock: 9>&-).
+lock() { exec 9>"$dir/.lock"; flock 9; }
+
 case "$cmd" in
   start)
+    lock
     grant_path
     if running; then url; exit 0; fi
     if [ ! -f "$data/PG_VERSION" ]; then
@@ -58,7 +63,7 @@ case "$cmd" in
       port=$(( 20000 + (RANDOM * 32768 + RANDOM + $$) % 40000 ))
       port_free "$port" || continue
       if as_pg "$pgbin/pg_ctl" -D "$data" -l "$log" -w -t 60 \
-          -o "-c listen_addresses=127.0.0.1 -p $port -k $dir -c fsync=on -c max_connections=200" start >/dev/null 2>&1; then
+          -o "-c listen_addresses=127.0.0.1 -p $port -k $dir -c fsync=on -c max_connections=200" start >/dev/null 2>&1 9>&-; then
         echo "$port" >"$dir/port"; started=1; break
       fi
     done
@@ -69,6 +74,7 @@ case "$cmd" in
     url | tee "$dir/url"
     ;;
   stop)
+    lock
     if running; then as_pg "$pgbin/pg_ctl" -D "$data" -m fast -w stop >/dev/null; fi
     ;;
   url)

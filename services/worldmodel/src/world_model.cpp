@@ -1,0 +1,650 @@
+#include "actionpool/worldmodel/world_model.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry.hpp"
+#include "pg.hpp"
+
+namespace actionpool::worldmodel {
+
+using namespace detail;
+
+namespace {
+
+Error not_found(Id id) { return Error{ErrorCode::NotFound, "object " + std::to_string(id) + " does not exist"}; }
+Error invalid(std::string m) { return Error{ErrorCode::InvalidArgument, std::move(m)}; }
+Error conflict(std::string m) { return Error{ErrorCode::Conflict, std::move(m)}; }
+
+double system_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+template <class F>
+auto guard(std::string_view doing, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return db_error(e, doing);
+  }
+}
+
+// A write transaction: takes the writer lock (held until commit, see pg.hpp) and records the
+// changes, which get their sequence numbers and the notification at commit.
+class WriteTx {
+ public:
+  WriteTx(pqxx::connection& c, bool durable) : w(c) {
+    std::string s = durable ? "" : "SET LOCAL synchronous_commit = off; ";
+    w.exec(s + "SELECT pg_advisory_xact_lock(" + std::to_string(kWriterLock) + ")");
+  }
+
+  void changed(Id id, ChangeKind kind, std::int64_t version) { changes_.push_back(Change{0, id, kind, version}); }
+
+  void commit() {
+    if (!changes_.empty()) {
+      nlohmann::json rows = nlohmann::json::array();
+      std::int64_t ord = 0;
+      for (const Change& c : changes_)
+        rows.push_back({{"ord", ++ord}, {"object_id", c.object}, {"kind", to_string(c.kind)}, {"version", c.version}});
+      w.exec_params(
+          "WITH s AS (UPDATE wm_state SET seq = seq + $2 RETURNING seq - $2 AS base),"
+          " ins AS (INSERT INTO wm_changes (seq, object_id, kind, version)"
+          "  SELECT s.base + r.ord, r.object_id, r.kind, r.version"
+          "  FROM s, json_to_recordset($1::json) AS r(ord bigint, object_id bigint, kind text, version bigint)"
+          "  RETURNING seq)"
+          " SELECT pg_notify('" + std::string(kChangeChannel) + "', max(seq)::text) FROM ins",
+          rows.dump(), static_cast<std::int64_t>(changes_.size()));
+    }
+    w.commit();
+  }
+
+  pqxx::work w;
+
+ private:
+  std::vector<Change> changes_;
+};
+
+std::map<Id, Object> load(pqxx::work& w, const std::vector<Id>& ids) {
+  std::map<Id, Object> out;
+  if (ids.empty()) return out;
+  for (const auto& row : w.exec_prepared("wm_load", id_array(ids))) {
+    Object o = parse_object(row);
+    out.emplace(o.id, std::move(o));
+  }
+  return out;
+}
+
+std::optional<Object> load_one(pqxx::work& w, Id id) {
+  auto m = load(w, {id});
+  if (m.empty()) return std::nullopt;
+  return std::move(m.begin()->second);
+}
+
+// Everything below the given objects (not the objects themselves).
+std::vector<Object> descendants(pqxx::work& w, const std::vector<Id>& ids) {
+  std::vector<Object> out;
+  for (const auto& row : w.exec_prepared("wm_descendants", id_array(ids))) out.push_back(parse_object(row));
+  return out;
+}
+
+// The object and its ancestors up to the world.
+std::vector<Id> ancestors(pqxx::work& w, Id id) {
+  std::vector<Id> out;
+  for (const auto& row : w.exec_params(
+           "WITH RECURSIVE a(id, node) AS (SELECT id, node FROM objects WHERE id = $1"
+           " UNION ALL SELECT o.id, o.node FROM objects o JOIN a ON o.id = a.node) SELECT id FROM a",
+           id))
+    out.push_back(row[0].as<Id>());
+  return out;
+}
+
+// Writes the objects (created ones inserted) and re-resolves the world frame of them and of
+// everything below them; every written object is recorded as a change.
+std::map<Id, Object> commit_objects(WriteTx& tx, std::map<Id, Object> objs, const std::set<Id>& created) {
+  std::vector<Id> roots;
+  for (const auto& [id, o] : objs)
+    if (!created.count(id)) roots.push_back(id);
+  if (!roots.empty())
+    for (Object& d : descendants(tx.w, roots))
+      if (!objs.count(d.id)) {
+        d.version += 1;
+        objs.emplace(d.id, std::move(d));
+      }
+
+  std::vector<Id> outside;
+  for (const auto& [id, o] : objs)
+    if (id != kWorldId && !objs.count(o.node)) outside.push_back(o.node);
+  std::map<Id, WorldPose> fixed;
+  for (auto& [id, o] : load(tx.w, outside)) fixed.emplace(id, o.world);
+
+  std::set<Id> resolved;
+  std::function<const WorldPose&(Id)> world_of = [&](Id id) -> const WorldPose& {
+    if (auto f = fixed.find(id); f != fixed.end()) return f->second;
+    Object& o = objs.at(id);
+    if (resolved.insert(id).second)
+      o.world = id == kWorldId ? world_origin() : compose(world_of(o.node), o.place, o.place_var);
+    return o.world;
+  };
+  std::vector<Object> inserts, updates;
+  for (auto& [id, o] : objs) {
+    world_of(id);
+    (created.count(id) ? inserts : updates).push_back(o);
+  }
+  if (!inserts.empty())
+    tx.w.exec_params("INSERT INTO objects (" + kObjectWriteColumns + ") SELECT " + kObjectWriteColumns +
+                         " FROM json_populate_recordset(NULL::objects, $1::json)",
+                     rows_json(inserts));
+  if (!updates.empty())
+    tx.w.exec_prepared("wm_update", rows_json(updates));
+  for (const auto& [id, o] : objs) tx.changed(id, created.count(id) ? ChangeKind::Created : ChangeKind::Updated, o.version);
+  return objs;
+}
+
+Eigen::Matrix3d world_rotation(const WorldPose& w) { return rotation(w.pose.a, w.pose.b, w.pose.g); }
+
+PoseVariance with_position_cov(PoseVariance v, const Eigen::Matrix3d& c) {
+  v.x = c(0, 0); v.y = c(1, 1); v.z = c(2, 2);
+  v.xy = c(0, 1); v.xz = c(0, 2); v.yz = c(1, 2);
+  return v;
+}
+
+const char* picture_column(PictureSide side) { return side == PictureSide::Front ? "pic_front" : "pic_back"; }
+
+}  // namespace
+
+struct WorldModel::Impl {
+  std::unique_ptr<pqxx::connection> conn;
+  Options opt;
+
+  Result<Object> modify(Id id, std::string_view doing, const std::function<Status(Object&, pqxx::work&)>& change);
+};
+
+WorldModel::WorldModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+WorldModel::WorldModel(WorldModel&&) noexcept = default;
+WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
+WorldModel::~WorldModel() = default;
+
+Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
+  auto c = connect(url, options.migrate);
+  if (!c) return c.error();
+  auto impl = std::make_unique<Impl>();
+  impl->conn = std::move(c.value());
+  impl->opt = std::move(options);
+  try {
+    auto& conn = *impl->conn;
+    conn.prepare("wm_load", "SELECT " + kObjectSelect + " FROM objects o WHERE o.id = ANY($1::bigint[])");
+    conn.prepare("wm_descendants",
+                 "WITH RECURSIVE d(id) AS (SELECT id FROM objects WHERE node = ANY($1::bigint[])"
+                 " UNION SELECT o.id FROM objects o JOIN d ON o.node = d.id)"
+                 " SELECT " + kObjectSelect + " FROM objects o JOIN d ON o.id = d.id");
+    conn.prepare("wm_update", "UPDATE objects o SET " + kObjectSetClause +
+                                  " FROM json_populate_recordset(NULL::objects, $1::json) r WHERE o.id = r.id");
+    // Candidates from the GiST index on point(world_x, world_y), then the exact sphere test.
+    conn.prepare("wm_near",
+                 "SELECT " + kObjectSelect + " FROM objects o"
+                 " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $4, $2 - $4), point($1 + $4, $2 + $4))"
+                 " AND (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
+                 "   + (o.world_z - $3) * (o.world_z - $3) <= $4 * $4"
+                 " AND ($5 = '' OR o.class = $5)"
+                 " ORDER BY (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
+                 "   + (o.world_z - $3) * (o.world_z - $3), o.id");
+  } catch (const std::exception& e) {
+    return db_error(e, "preparing the world-model statements");
+  }
+  return WorldModel(std::move(impl));
+}
+
+double WorldModel::now() const { return impl_->opt.clock ? impl_->opt.clock() : system_now(); }
+const WorldModel::Options& WorldModel::options() const { return impl_->opt; }
+
+// ---- objects ------------------------------------------------------------------------------------
+
+Result<Object> WorldModel::create(const Object& in) {
+  return guard("creating an object", [&]() -> Result<Object> {
+    Object o = in;
+    if (o.time == 0) o.time = now();
+    if (o.id == kRobotId) return conflict("object id 1 is reserved for the robot (0 = world)");
+    if (auto e = validate(o)) return *e;
+    WriteTx tx(*impl_->conn, true);
+    if (!load_one(tx.w, o.node)) return invalid("parent node " + std::to_string(o.node) + " does not exist");
+    if (o.id == 0) {
+      o.id = tx.w.exec1("SELECT nextval('objects_id_seq')")[0].as<Id>();
+    } else {
+      if (load_one(tx.w, o.id)) return conflict("object id " + std::to_string(o.id) + " already exists");
+      tx.w.exec_params("SELECT setval('objects_id_seq', greatest($1, (SELECT last_value FROM objects_id_seq)))", o.id);
+    }
+    if (o.name.empty()) o.name = "object" + std::to_string(o.id);
+    o.version = 1;
+    o.has_pic_front = o.has_pic_back = false;
+    auto out = commit_objects(tx, {{o.id, o}}, {o.id});
+    tx.commit();
+    return out.at(o.id);
+  });
+}
+
+Result<Object> WorldModel::get(Id id) {
+  return guard("reading an object", [&]() -> Result<Object> {
+    pqxx::work w(*impl_->conn);
+    auto o = load_one(w, id);
+    if (!o) return not_found(id);
+    return *o;
+  });
+}
+
+Result<Object> WorldModel::Impl::modify(Id id, std::string_view doing,
+                                        const std::function<Status(Object&, pqxx::work&)>& change) {
+  return guard(doing, [&]() -> Result<Object> {
+    if (id == kWorldId) return conflict("the world (id 0) is the fixed root frame and cannot be changed");
+    WriteTx tx(*conn, true);
+    auto cur = load_one(tx.w, id);
+    if (!cur) return not_found(id);
+    Object o = *cur;
+    if (auto e = change(o, tx.w)) return *e;
+    if (o.id != id)
+      return invalid("an update cannot change the id (" + std::to_string(id) + " -> " + std::to_string(o.id) + ")");
+    o.version = cur->version + 1;
+    o.world = cur->world;
+    o.has_pic_front = cur->has_pic_front;
+    o.has_pic_back = cur->has_pic_back;
+    if (auto e = validate(o)) return *e;
+    if (o.node != cur->node) {
+      if (!load_one(tx.w, o.node)) return invalid("parent node " + std::to_string(o.node) + " does not exist");
+      auto up = ancestors(tx.w, o.node);
+      if (std::find(up.begin(), up.end(), id) != up.end())
+        return conflict("moving object " + std::to_string(id) + " under " + std::to_string(o.node) +
+                        " would make a cycle (" + std::to_string(o.node) + " is the object itself or below it)");
+    }
+    auto out = commit_objects(tx, {{id, o}}, {});
+    tx.commit();
+    return out.at(id);
+  });
+}
+
+Result<Object> WorldModel::update(Id id, const std::function<void(Object&)>& edit) {
+  return impl_->modify(id, "updating object " + std::to_string(id), [&](Object& o, pqxx::work&) -> Status {
+    edit(o);
+    return std::nullopt;
+  });
+}
+
+Result<Object> WorldModel::reparent(Id id, Id new_parent, bool keep_world_pose) {
+  return impl_->modify(id, "moving object " + std::to_string(id), [&](Object& o, pqxx::work& w) -> Status {
+    if (keep_world_pose && new_parent != o.node) {
+      auto parent = load_one(w, new_parent);
+      if (!parent) return invalid("parent node " + std::to_string(new_parent) + " does not exist");
+      // Same world pose; the local covariance turned from the old parent's axes into the new one's.
+      Eigen::Matrix3d r_old = world_rotation(o.world) * rotation(o.place.a, o.place.b, o.place.g).transpose();
+      Eigen::Matrix3d r = world_rotation(parent->world).transpose() * r_old;
+      o.place = relative_to(parent->world, o.world.pose);
+      o.place_var = with_position_cov(o.place_var, r * position_cov(o.place_var) * r.transpose());
+    }
+    o.node = new_parent;
+    return std::nullopt;
+  });
+}
+
+Status WorldModel::remove(Id id, RemoveMode mode) {
+  return guard("removing object " + std::to_string(id), [&]() -> Status {
+    if (id == kWorldId || id == kRobotId)
+      return conflict("object " + std::to_string(id) + " is reserved (0 = world, 1 = robot) and cannot be removed");
+    WriteTx tx(*impl_->conn, true);
+    auto cur = load_one(tx.w, id);
+    if (!cur) return not_found(id);
+    auto below = descendants(tx.w, {id});
+    if (!below.empty() && mode == RemoveMode::Refuse)
+      return conflict("object " + std::to_string(id) + " has " + std::to_string(below.size()) +
+                      " objects below it; remove them first or remove the subtree");
+    below.push_back(*cur);
+    std::vector<Id> ids;
+    for (const Object& o : below) ids.push_back(o.id);
+    tx.w.exec_params("DELETE FROM objects WHERE id = ANY($1::bigint[])", id_array(ids));
+    for (const Object& o : below) tx.changed(o.id, ChangeKind::Deleted, o.version + 1);
+    tx.commit();
+    return std::nullopt;
+  });
+}
+
+// ---- queries ------------------------------------------------------------------------------------
+
+namespace {
+std::vector<Object> parse_all(const pqxx::result& r) {
+  std::vector<Object> out;
+  out.reserve(r.size());
+  for (const auto& row : r) out.push_back(parse_object(row));
+  return out;
+}
+}  // namespace
+
+Result<std::vector<Object>> WorldModel::by_name(std::string_view name) {
+  return guard("finding objects by name", [&]() -> Result<std::vector<Object>> {
+    pqxx::work w(*impl_->conn);
+    return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.name = $1 ORDER BY o.id",
+                                   std::string(name)));
+  });
+}
+
+Result<std::vector<Object>> WorldModel::by_class(std::string_view cls) {
+  return guard("finding objects by class", [&]() -> Result<std::vector<Object>> {
+    pqxx::work w(*impl_->conn);
+    return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.class = $1 ORDER BY o.id",
+                                   std::string(cls)));
+  });
+}
+
+Result<std::vector<Object>> WorldModel::children(Id id) {
+  return guard("listing children", [&]() -> Result<std::vector<Object>> {
+    pqxx::work w(*impl_->conn);
+    if (!load_one(w, id)) return not_found(id);
+    return parse_all(
+        w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.node = $1 ORDER BY o.id", id));
+  });
+}
+
+Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std::string_view cls) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    return invalid("near: the point is not finite");
+  if (!std::isfinite(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
+  return guard("finding objects near a point", [&]() -> Result<std::vector<Object>> {
+    pqxx::work w(*impl_->conn);
+    return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls)));
+  });
+}
+
+Result<std::int64_t> WorldModel::count() {
+  return guard("counting objects", [&]() -> Result<std::int64_t> {
+    pqxx::work w(*impl_->conn);
+    return w.exec1("SELECT count(*) FROM objects")[0].as<std::int64_t>();
+  });
+}
+
+// ---- pictures -----------------------------------------------------------------------------------
+
+Status WorldModel::set_picture(Id id, PictureSide side, std::span<const std::uint8_t> bytes) {
+  if (auto e = check_picture(bytes, impl_->opt.max_picture_bytes)) {
+    e->message = std::string(to_string(side)) + " of object " + std::to_string(id) + ": " + e->message;
+    return e;
+  }
+  return guard("storing a picture", [&]() -> Status {
+    WriteTx tx(*impl_->conn, true);
+    auto r = tx.w.exec_params(std::string("UPDATE objects SET ") + picture_column(side) +
+                                  " = $2, version = version + 1 WHERE id = $1 RETURNING version",
+                              id, pqxx::binarystring(bytes.data(), bytes.size()));
+    if (r.empty()) return not_found(id);
+    tx.changed(id, ChangeKind::Updated, r[0][0].as<std::int64_t>());
+    tx.commit();
+    return std::nullopt;
+  });
+}
+
+Status WorldModel::clear_picture(Id id, PictureSide side) {
+  return guard("clearing a picture", [&]() -> Status {
+    WriteTx tx(*impl_->conn, true);
+    auto r = tx.w.exec_params(std::string("UPDATE objects SET ") + picture_column(side) +
+                                  " = NULL, version = version + 1 WHERE id = $1 RETURNING version",
+                              id);
+    if (r.empty()) return not_found(id);
+    tx.changed(id, ChangeKind::Updated, r[0][0].as<std::int64_t>());
+    tx.commit();
+    return std::nullopt;
+  });
+}
+
+Result<Picture> WorldModel::picture(Id id, PictureSide side) {
+  return guard("reading a picture", [&]() -> Result<Picture> {
+    pqxx::work w(*impl_->conn);
+    auto r = w.exec_params(std::string("SELECT ") + picture_column(side) + " FROM objects WHERE id = $1", id);
+    if (r.empty()) return not_found(id);
+    if (r[0][0].is_null())
+      return Error{ErrorCode::NotFound, "object " + std::to_string(id) + " has no " + std::string(to_string(side))};
+    pqxx::binarystring b(r[0][0]);
+    Picture p;
+    p.bytes.assign(b.data(), b.data() + b.size());
+    p.format = detect_picture_format(p.bytes).value_or(PictureFormat::Jpeg);
+    return p;
+  });
+}
+
+// ---- observations -------------------------------------------------------------------------------
+
+namespace {
+
+struct FrameWorlds {
+  std::map<Id, WorldPose> world;
+  const WorldPose& at(Id id) const { return world.at(id); }
+};
+
+// thesis §5.4: the model keeps the present; an observation first brings the stored estimate to
+// its own time (constant velocity, variance grown by the process noise), then the Gaussian
+// product with the measurement, turned into the parent's frame, gives the new estimate.
+void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const WorldModel::Options& opt) {
+  if (obs.detected) {
+    double dt = obs.time - o.time;
+    if (dt > 0) {
+      o.place = extrapolate(o, obs.time);
+      o.place_var.x += opt.process_noise * dt;
+      o.place_var.y += opt.process_noise * dt;
+      o.place_var.z += opt.process_noise * dt;
+    }
+    Id frame = obs.position ? obs.position->frame : o.node;
+    bool same_frame = frame == o.node;
+    Eigen::Matrix3d r_in = Eigen::Matrix3d::Identity();  // measurement frame -> parent frame
+    double g_offset = 0, g_var = 0;
+    if (!same_frame) {
+      const WorldPose& fw = frames.at(frame);
+      const WorldPose& pw = frames.at(o.node);
+      r_in = world_rotation(pw).transpose() * world_rotation(fw);
+      g_offset = fw.pose.g - pw.pose.g;  // planar frames: headings add
+      g_var = fw.var_g;
+    }
+    if (obs.position) {
+      Gaussian3 m = obs.position->position;
+      if (!same_frame) {
+        const WorldPose& fw = frames.at(frame);
+        const WorldPose& pw = frames.at(o.node);
+        Eigen::Matrix3d mc = to_matrix(m.cov);
+        PoseVariance mv{mc(0, 0), mc(1, 1), mc(2, 2), 0, 0, 0, mc(0, 1), mc(0, 2), mc(1, 2)};
+        WorldPose mw = compose(fw, Pose{m.mean[0], m.mean[1], m.mean[2], 0, 0, 0}, mv);  // adds the frame's uncertainty
+        Eigen::Matrix3d rp = world_rotation(pw);
+        Eigen::Vector3d local = rp.transpose() * (Eigen::Vector3d(mw.pose.x, mw.pose.y, mw.pose.z) -
+                                                  Eigen::Vector3d(pw.pose.x, pw.pose.y, pw.pose.z));
+        m.mean = {local.x(), local.y(), local.z()};
+        m.cov = to_array(rp.transpose() * to_matrix(mw.position_cov) * rp);
+      }
+      Gaussian3 prior{{o.place.x, o.place.y, o.place.z}, to_array(position_cov(o.place_var))};
+      Gaussian3 post = fuse(prior, m);
+      o.place.x = post.mean[0];
+      o.place.y = post.mean[1];
+      o.place.z = post.mean[2];
+      o.place_var = with_position_cov(o.place_var, to_matrix(post.cov));
+    }
+    if (obs.heading) {
+      Gaussian1 post = fuse_angle({o.place.g, o.place_var.g},
+                                  {wrap_angle(obs.heading->mean + g_offset), obs.heading->var + g_var});
+      o.place.g = post.mean;
+      o.place_var.g = post.var;
+    }
+    if (obs.velocity) {
+      Eigen::Vector3d v = r_in * Eigen::Vector3d(obs.velocity->x, obs.velocity->y, obs.velocity->z);
+      o.speed = Velocity{v.x(), v.y(), v.z(), obs.velocity->g};
+    }
+    if (obs.size) {
+      Gaussian1 post = fuse({o.size, o.size_var}, *obs.size);
+      o.size = std::max(0.0, post.mean);
+      o.size_var = post.var;
+    }
+    if (obs.colour) {
+      Gaussian1 post = fuse({o.colour, o.colour_var}, *obs.colour);
+      o.colour = std::clamp(post.mean, 0.0, 1.0);
+      o.colour_var = post.var;
+    }
+    o.time = std::max(o.time, obs.time);
+  }
+  o.existence = update_existence(o.existence, obs.detected, obs.sensor, opt.existence_floor);
+}
+
+}  // namespace
+
+Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool durable) {
+  return guard("fusing observations", [&]() -> Result<BatchResult> {
+    BatchResult result;
+    std::vector<std::size_t> valid;
+    std::set<Id> targets;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (auto e = validate(batch[i])) {
+        result.rejected.emplace_back(i, *e);
+        continue;
+      }
+      if (batch[i].position && batch[i].position->frame == batch[i].object) {
+        result.rejected.emplace_back(i, invalid("observation: object " + std::to_string(batch[i].object) +
+                                                     " cannot be measured in its own frame"));
+        continue;
+      }
+      valid.push_back(i);
+      targets.insert(batch[i].object);
+    }
+    if (valid.empty()) return result;
+
+    WriteTx tx(*impl_->conn, durable);
+    auto objs = load(tx.w, std::vector<Id>(targets.begin(), targets.end()));
+    // World poses of the measurement frames and the parents they are turned into.
+    std::set<Id> frame_ids;
+    for (std::size_t i : valid) {
+      const Observation& obs = batch[i];
+      auto it = objs.find(obs.object);
+      if (it == objs.end()) continue;
+      if (obs.position && obs.position->frame != it->second.node) {
+        frame_ids.insert(obs.position->frame);
+        frame_ids.insert(it->second.node);
+      }
+    }
+    FrameWorlds frames;
+    for (auto& [id, o] : load(tx.w, std::vector<Id>(frame_ids.begin(), frame_ids.end()))) frames.world[id] = o.world;
+
+    std::map<Id, Object> changed;
+    for (std::size_t i : valid) {
+      const Observation& obs = batch[i];
+      auto it = objs.find(obs.object);
+      if (it == objs.end()) {
+        result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
+                                                     ": the object does not exist"));
+        continue;
+      }
+      if (obs.position && obs.position->frame != it->second.node && !frames.world.count(obs.position->frame)) {
+        result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
+                                                     ": frame " + std::to_string(obs.position->frame) +
+                                                     " does not exist"));
+        continue;
+      }
+      auto [c, fresh] = changed.try_emplace(obs.object, it->second);
+      if (fresh) c->second.version += 1;
+      apply(c->second, obs, frames, impl_->opt);
+      ++result.applied;
+    }
+    for (auto& [id, o] : changed)
+      if (auto e = validate(o))  // cannot happen with valid inputs; never write a bad row
+        return Error{ErrorCode::InvalidArgument, "fusing observations of object " + std::to_string(id) +
+                                                     " gave an invalid object: " + e->message};
+    if (!changed.empty()) commit_objects(tx, std::move(changed), {});
+    tx.commit();
+    std::sort(result.rejected.begin(), result.rejected.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    return result;
+  });
+}
+
+Result<Object> WorldModel::observe(const Observation& observation) {
+  auto r = observe(std::span<const Observation>(&observation, 1), true);
+  if (!r) return r.error();
+  if (!r->rejected.empty()) return r->rejected.front().second;
+  return get(observation.object);
+}
+
+// ---- change events and snapshot -----------------------------------------------------------------
+
+Result<std::int64_t> WorldModel::sequence() {
+  return guard("reading the change sequence", [&]() -> Result<std::int64_t> {
+    pqxx::work w(*impl_->conn);
+    return w.exec1("SELECT seq FROM wm_state")[0].as<std::int64_t>();
+  });
+}
+
+namespace detail {
+ChangeKind parse_kind(std::string_view s) {
+  if (s == "created") return ChangeKind::Created;
+  if (s == "deleted") return ChangeKind::Deleted;
+  return ChangeKind::Updated;
+}
+
+Result<std::vector<Change>> changes_after(pqxx::work& w, std::int64_t after, std::size_t limit) {
+  auto head = w.exec1("SELECT (SELECT seq FROM wm_state), (SELECT min(seq) FROM wm_changes)");
+  std::int64_t last = head[0].as<std::int64_t>();
+  if (last > after && (head[1].is_null() || head[1].as<std::int64_t>() > after + 1))
+    return Error{ErrorCode::Conflict, "changes after " + std::to_string(after) +
+                                          " were pruned; take a snapshot and continue from its sequence number"};
+  std::vector<Change> out;
+  for (const auto& row : w.exec_params(
+           "SELECT seq, object_id, kind, version FROM wm_changes WHERE seq > $1 ORDER BY seq LIMIT $2", after,
+           static_cast<std::int64_t>(limit)))
+    out.push_back(Change{row[0].as<std::int64_t>(), row[1].as<Id>(), parse_kind(row[2].c_str()),
+                         row[3].as<std::int64_t>()});
+  return out;
+}
+}  // namespace detail
+
+std::string_view to_string(ChangeKind kind) {
+  switch (kind) {
+    case ChangeKind::Created: return "created";
+    case ChangeKind::Updated: return "updated";
+    case ChangeKind::Deleted: return "deleted";
+  }
+  return "updated";
+}
+
+Result<std::vector<Change>> WorldModel::changes_since(std::int64_t after_seq, std::size_t limit) {
+  return guard("reading changes", [&]() -> Result<std::vector<Change>> {
+    pqxx::work w(*impl_->conn);
+    return changes_after(w, after_seq, limit);
+  });
+}
+
+Result<Snapshot> WorldModel::snapshot(bool with_pictures) {
+  return guard("taking a snapshot", [&]() -> Result<Snapshot> {
+    pqxx::transaction<pqxx::repeatable_read, pqxx::read_only> t(*impl_->conn);
+    Snapshot s;
+    s.seq = t.exec1("SELECT seq FROM wm_state")[0].as<std::int64_t>();
+    s.objects = parse_all(t.exec("SELECT " + kObjectSelect + " FROM objects o ORDER BY o.id"));
+    if (with_pictures)
+      for (const auto& row : t.exec("SELECT id, pic_front, pic_back FROM objects"
+                                    " WHERE pic_front IS NOT NULL OR pic_back IS NOT NULL")) {
+        ObjectPictures pics;
+        auto read = [&](int col) -> std::optional<Picture> {
+          if (row[col].is_null()) return std::nullopt;
+          pqxx::binarystring b(row[col]);
+          Picture p;
+          p.bytes.assign(b.data(), b.data() + b.size());
+          p.format = detect_picture_format(p.bytes).value_or(PictureFormat::Jpeg);
+          return p;
+        };
+        pics.front = read(1);
+        pics.back = read(2);
+        s.pictures.emplace(row[0].as<Id>(), std::move(pics));
+      }
+    return s;
+  });
+}
+
+Status WorldModel::prune_changes(std::int64_t up_to_seq) {
+  return guard("pruning changes", [&]() -> Status {
+    pqxx::work w(*impl_->conn);
+    w.exec_params("DELETE FROM wm_changes WHERE seq <= $1", up_to_seq);
+    w.commit();
+    return std::nullopt;
+  });
+}
+
+}  // namespace actionpool::worldmodel

@@ -1,0 +1,233 @@
+// World-model objects: create / read / update / delete, queries, and refused input that
+// changes nothing (thesis Appendix A, Table A.2).
+#include <cmath>
+#include <limits>
+
+#include "wm_fixture.hpp"
+
+using wm::ErrorCode;
+
+TEST_CASE("a fresh world model holds the world (0) and the robot (1)") {
+  WmFixture f("objects_fresh");
+  auto world = f.model.get(0);
+  REQUIRE(world);
+  CHECK(world->name == "world");
+  auto robot = f.model.get(1);
+  REQUIRE(robot);
+  CHECK(robot->name == "robot");
+  CHECK(robot->node == 0);
+  CHECK(f.model.count().value() == 2);
+}
+
+TEST_CASE("create fills Table A.2 defaults and assigns ids; read returns what was stored") {
+  WmFixture f("objects_create");
+  wm::Object o;
+  o.cls = "human";
+  o.node = 0;
+  o.place = wm::Pose{1.5, -2.25, 0.9, 0, 0, 0.5};
+  o.associations = {"door1", "kitchen"};
+  o.weight = 70;
+  auto c = f.model.create(o);
+  REQUIRE_MESSAGE(c, c.error().message);
+  CHECK(c->id >= 2);
+  CHECK(c->name == "object" + std::to_string(c->id));
+  CHECK(c->version == 1);
+  CHECK(c->time == 1000.0);  // the model's clock
+  CHECK(c->shape == "ball");
+  CHECK(c->size == 0.5);
+  CHECK(c->place_var.x == 99.9);
+  CHECK(c->existence == 0.95);
+
+  auto r = f.model.get(c->id);
+  REQUIRE(r);
+  CHECK(r->cls == "human");
+  CHECK(r->place.x == 1.5);
+  CHECK(r->place.y == -2.25);
+  CHECK(r->place.g == 0.5);
+  CHECK(r->weight.value() == 70);
+  CHECK(r->associations == std::vector<std::string>{"door1", "kitchen"});
+  CHECK(r->world.pose.x == 1.5);  // under the world: world pose = local pose
+
+  wm::Object second;
+  second.node = 0;
+  auto c2 = f.model.create(second);
+  REQUIRE(c2);
+  CHECK(c2->id == c->id + 1);
+
+  wm::Object explicit_id;
+  explicit_id.id = 500;
+  explicit_id.node = 0;
+  explicit_id.name = "fridge";
+  REQUIRE(f.model.create(explicit_id));
+  auto after = f.model.create(second);
+  REQUIRE(after);
+  CHECK(after->id > 500);  // generated ids never collide with explicit ones
+}
+
+TEST_CASE("update is an atomic read-modify-write that bumps the version") {
+  WmFixture f("objects_update");
+  auto o = f.make("cup", 0, 1, 1);
+  auto u = f.model.update(o.id, [](wm::Object& x) {
+    x.name = "mug";
+    x.shape = "cylinder";
+    x.size = 0.12;
+    x.shape_ratio = 0.4;
+    x.place.x = 3;
+    x.colour = 0.25;
+  });
+  REQUIRE_MESSAGE(u, u.error().message);
+  CHECK(u->version == 2);
+  auto r = f.model.get(o.id).value();
+  CHECK(r.name == "mug");
+  CHECK(r.shape == "cylinder");
+  CHECK(r.size == 0.12);
+  CHECK(r.place.x == 3);
+  CHECK(r.world.pose.x == 3);
+  CHECK(r.colour == 0.25);
+  CHECK(r.version == 2);
+}
+
+TEST_CASE("queries by id, name and class") {
+  WmFixture f("objects_query");
+  auto a = f.make("alice", 0, 1, 0);
+  auto b = f.make("bob", 0, 2, 0);
+  f.make("alice", 0, 3, 0);
+  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.cls = "human"; }));
+  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.cls = "human"; }));
+  auto alices = f.model.by_name("alice").value();
+  REQUIRE(alices.size() == 2);
+  CHECK(alices[0].place.x == 1);
+  CHECK(alices[1].place.x == 3);
+  auto humans = f.model.by_class("human").value();
+  REQUIRE(humans.size() == 2);
+  CHECK(humans[0].name == "alice");
+  CHECK(humans[1].name == "bob");
+  CHECK(f.model.by_class("dragon").value().empty());
+  auto unknown = f.model.get(123456);
+  REQUIRE(!unknown);
+  CHECK(unknown.error().code == ErrorCode::NotFound);
+  CHECK(unknown.error().message == "object 123456 does not exist");
+}
+
+TEST_CASE("remove: leaves go, parents with children are refused unless the subtree goes") {
+  WmFixture f("objects_remove");
+  auto table = f.make("table", 0, 1, 1);
+  auto cup = f.make("cup", table.id, 0, 0, 0.8);
+  auto spoon = f.make("spoon", cup.id, 0.05, 0, 0);
+  auto lone = f.make("lone", 0, 5, 5);
+
+  REQUIRE(!f.model.remove(lone.id));
+  CHECK(f.model.get(lone.id).error().code == ErrorCode::NotFound);
+
+  std::string before = f.fingerprint();
+  auto refused = f.model.remove(table.id);
+  REQUIRE(refused);
+  CHECK(refused->code == ErrorCode::Conflict);
+  CHECK(refused->message.find("has 2 objects below it") != std::string::npos);
+  CHECK(f.fingerprint() == before);
+
+  REQUIRE(!f.model.remove(table.id, wm::RemoveMode::Subtree));
+  CHECK(f.model.count().value() == 2);
+  CHECK(!f.model.get(spoon.id));
+
+  for (wm::Id reserved : {0, 1}) {
+    auto e = f.model.remove(reserved);
+    REQUIRE(e);
+    CHECK(e->code == ErrorCode::Conflict);
+  }
+  auto missing = f.model.remove(99999);
+  REQUIRE(missing);
+  CHECK(missing->code == ErrorCode::NotFound);
+}
+
+TEST_CASE("bad input is refused with a clear error and changes nothing") {
+  WmFixture f("objects_bad");
+  auto parent = f.make("parent", 0, 1, 1);
+  auto child = f.make("child", parent.id, 1, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::string before = f.fingerprint();
+
+  auto refused_create = [&](wm::Object o, ErrorCode code, const std::string& words) {
+    auto r = f.model.create(o);
+    REQUIRE(!r);
+    CHECK(r.error().code == code);
+    CHECK_MESSAGE(r.error().message.find(words) != std::string::npos, r.error().message);
+    CHECK(f.fingerprint() == before);
+  };
+  wm::Object o;
+  o.node = 0;
+
+  SUBCASE("unknown parent") {
+    o.node = 4242;
+    refused_create(o, ErrorCode::InvalidArgument, "parent node 4242 does not exist");
+  }
+  SUBCASE("NaN pose") {
+    o.place.y = nan;
+    refused_create(o, ErrorCode::InvalidArgument, "placeY is not a finite number");
+  }
+  SUBCASE("infinite pose") {
+    o.place.g = std::numeric_limits<double>::infinity();
+    refused_create(o, ErrorCode::InvalidArgument, "placeG is not a finite number");
+  }
+  SUBCASE("negative variance") {
+    o.place_var.z = -0.5;
+    refused_create(o, ErrorCode::InvalidArgument, "placeZ_var is negative");
+  }
+  SUBCASE("covariance that is no covariance") {
+    o.place_var = wm::PoseVariance{1, 1, 1, 1, 1, 1, 5, 0, 0};
+    refused_create(o, ErrorCode::InvalidArgument, "not positive semi-definite");
+  }
+  SUBCASE("unknown shape") {
+    o.shape = "pyramid";
+    refused_create(o, ErrorCode::InvalidArgument, "shape 'pyramid' is not one of cube, box, ball, cone, plane, cylinder");
+  }
+  SUBCASE("existence out of range") {
+    o.existence = 1.5;
+    refused_create(o, ErrorCode::InvalidArgument, "existence must be a probability");
+  }
+  SUBCASE("the robot's id") {
+    o.id = 1;
+    refused_create(o, ErrorCode::Conflict, "reserved");
+  }
+  SUBCASE("an id in use") {
+    o.id = parent.id;
+    refused_create(o, ErrorCode::Conflict, "already exists");
+  }
+  SUBCASE("update to NaN, unknown parent, unknown shape, changed id, the world") {
+    auto check_update = [&](wm::Id id, std::function<void(wm::Object&)> edit, ErrorCode code, const std::string& words) {
+      auto r = f.model.update(id, edit);
+      REQUIRE(!r);
+      CHECK(r.error().code == code);
+      CHECK_MESSAGE(r.error().message.find(words) != std::string::npos, r.error().message);
+      CHECK(f.fingerprint() == before);
+    };
+    check_update(child.id, [&](wm::Object& x) { x.place.x = nan; }, ErrorCode::InvalidArgument, "placeX is not a finite");
+    check_update(child.id, [](wm::Object& x) { x.node = 777; }, ErrorCode::InvalidArgument, "parent node 777 does not exist");
+    check_update(child.id, [](wm::Object& x) { x.shape = "blob"; }, ErrorCode::InvalidArgument, "shape 'blob'");
+    check_update(child.id, [](wm::Object& x) { x.size_var = -1; }, ErrorCode::InvalidArgument, "size_var is negative");
+    check_update(child.id, [](wm::Object& x) { x.id = 3000; }, ErrorCode::InvalidArgument, "cannot change the id");
+    check_update(0, [](wm::Object& x) { x.name = "moon"; }, ErrorCode::Conflict, "fixed root frame");
+    check_update(31337, [](wm::Object& x) { x.name = "x"; }, ErrorCode::NotFound, "object 31337 does not exist");
+  }
+  SUBCASE("cycles") {
+    auto to_child = f.model.update(parent.id, [&](wm::Object& x) { x.node = child.id; });
+    REQUIRE(!to_child);
+    CHECK(to_child.error().code == ErrorCode::Conflict);
+    CHECK(to_child.error().message.find("would make a cycle") != std::string::npos);
+    auto to_self = f.model.update(parent.id, [&](wm::Object& x) { x.node = parent.id; });
+    REQUIRE(!to_self);
+    CHECK(to_self.error().message.find("would make a cycle") != std::string::npos);
+    auto reparent = f.model.reparent(parent.id, child.id);
+    REQUIRE(!reparent);
+    CHECK(reparent.error().code == ErrorCode::Conflict);
+    CHECK(f.fingerprint() == before);
+  }
+  SUBCASE("the database itself refuses what bypasses the library") {
+    CHECK_THROWS(f.db.exec("UPDATE objects SET shape = 'pyramid' WHERE id = " + std::to_string(child.id)));
+    CHECK_THROWS(f.db.exec("UPDATE objects SET place_x = 'NaN' WHERE id = " + std::to_string(child.id)));
+    CHECK_THROWS(f.db.exec("UPDATE objects SET place_x_var = -1 WHERE id = " + std::to_string(child.id)));
+    CHECK_THROWS(f.db.exec("UPDATE objects SET node = 999 WHERE id = " + std::to_string(child.id)));
+    CHECK_THROWS(f.db.exec("UPDATE objects SET pic_front = 'hello'::bytea WHERE id = " + std::to_string(child.id)));
+    CHECK(f.fingerprint() == before);
+  }
+}
