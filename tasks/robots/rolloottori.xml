@@ -33,7 +33,7 @@
     <Param name="pan_rate_deg" value="100"/>
     <Param name="tilt_rate_deg" value="70"/>
     <Param name="zoom_max" value="25"/>
-    <Param name="nominal_speed" value="0.35"/>
+    <Param name="nominal_speed" value="0.4"/>
     <Param name="turn_rate" value="0.8"/>
     <Param name="step" value="0.02"/>
     <Param name="seed" value="1"/>

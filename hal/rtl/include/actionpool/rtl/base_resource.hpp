@@ -17,7 +17,7 @@
 namespace actionpool::rtl {
 
 struct BaseParams {
-  double nominal_speed = 0.35;     // for estimates: average speed including accelerations [m/s]
+  double nominal_speed = 0.4;      // for estimates: average speed including accelerations [m/s]
   double turn_rate = 0.8;          // for estimates [rad/s]
   double var_per_metre = 0.4;      // estimate variance per metre of path [s^2/m]
   double var_per_rad = 0.3;        // estimate variance per radian of turning [s^2/rad]
