@@ -110,14 +110,25 @@ SearchResult find_object(const ObjectModel& model, const ImageFeatures& features
   // Thesis Ch. 7.1.2: distance from the average ratio of the matched feature scales to the
   // reference scales (the median here: robust to a wrong octave). The picture spans width_m at
   // depth Z as fx * width_m / Z pixels, so Z = fx * width_m / (picture width * ratio).
-  const double s = median(in_ratio);
+  const double s_feat = median(in_ratio);
   std::vector<double> dev;
-  for (double r : in_ratio) dev.push_back(std::abs(r - s));
-  const double s_sd = 1.4826 * median(dev);
+  for (double r : in_ratio) dev.push_back(std::abs(r - s_feat));
+  // A slanted picture is foreshortened across the slant axis only, and a feature's scale follows
+  // roughly the geometric mean of the two local scales; the homography's Jacobian at the centre
+  // gives them, and the larger one is the distance's. (Ours: the thesis shot its objects frontally.)
+  const double cx0 = m.width / 2.0, cy0 = m.height / 2.0;
+  const cv::Vec3d h0 = H * cv::Vec3d(cx0, cy0, 1), hx = H * cv::Vec3d(cx0 + 1, cy0, 1), hy = H * cv::Vec3d(cx0, cy0 + 1, 1);
+  const double sx = std::hypot(hx[0] / hx[2] - h0[0] / h0[2], hx[1] / hx[2] - h0[1] / h0[2]);
+  const double sy = std::hypot(hy[0] / hy[2] - h0[0] / h0[2], hy[1] / hy[2] - h0[1] / h0[2]);
+  const double anisotropy = (sx > 0 && sy > 0) ? std::max(sx, sy) / std::min(sx, sy) : 1.0;
+  const double s = s_feat * std::sqrt(anisotropy);
+  const double s_sd = 1.4826 * median(dev) * std::sqrt(anisotropy);
   const hal::CameraModel cam = hal::camera_model(image);  // the one pinhole model (hal)
   const double fx = cam.fx();
   const double Z = fx * m.width_m / (m.width * s);
-  const double rel_var = (s_sd * s_sd) / (s * s) / inliers + params.depth_floor * params.depth_floor;
+  // The foreshortening model is approximate: a quarter of its correction is counted as error.
+  const double slant_err = 0.25 * (std::sqrt(anisotropy) - 1);
+  const double rel_var = (s_sd * s_sd) / (s * s) / inliers + params.depth_floor * params.depth_floor + slant_err * slant_err;
 
   // Bearing: the picture's centre through the homography, plus the PTU angles and robot pose.
   const cv::Vec3d c = H * cv::Vec3d(m.width / 2.0, m.height / 2.0, 1);
