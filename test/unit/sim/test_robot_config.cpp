@@ -1,0 +1,128 @@
+// The robot config picks the HAL driver by name; the sim driver builds the robot it describes.
+#include <doctest/doctest.h>
+
+#include "actionpool/hal/driver.hpp"
+#include "actionpool/sim/sim_robot.hpp"
+
+using namespace actionpool;
+
+namespace {
+std::string robots() { return std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/robots/"; }
+
+proto::Loaded<proto::RobotConfig> parse(const std::string& driver_params, const std::string& driver = "sim") {
+  return proto::parse_robot_config("<Robot name=\"r\">\n<Resource name=\"base\" aliases=\"PS, B\" endpoint=\"tcp://127.0.0.1:0\"/>\n"
+                                   "<Driver name=\"" + driver + "\">\n" + driver_params + "</Driver>\n</Robot>\n",
+                                   "r.xml", std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/robots");
+}
+}  // namespace
+
+TEST_CASE("the shipped robot configs load and build their robots") {
+  hal::DriverRegistry registry;
+  sim::register_driver(registry);
+  for (const char* name : {"rolloottori.xml", "mary.xml"}) {
+    CAPTURE(name);
+    auto cfg = proto::load_robot_config(robots() + name);
+    INFO(cfg.diagnostics.str());
+    REQUIRE(cfg);
+    CHECK(cfg.diagnostics.items.empty());
+    CHECK(cfg.value->time_scale == 1.0);
+    CHECK(cfg.value->resource("base") != nullptr);
+    CHECK(cfg.value->resource("PS") == cfg.value->resource("base"));
+    CHECK(cfg.value->resource("ptu")->parent == "base");
+    CHECK(cfg.value->driver.name == "sim");
+    CHECK_FALSE(cfg.value->library.action_dirs.empty());
+    hal::VirtualLoop loop;
+    auto made = registry.create(*cfg.value, loop);
+    REQUIRE(std::holds_alternative<std::unique_ptr<hal::Robot>>(made));
+    auto& robot = std::get<std::unique_ptr<hal::Robot>>(made);
+    CHECK(robot->name() == cfg.value->name);
+    CHECK(robot->resource("base") != nullptr);
+    CHECK(robot->resource("PS") == robot->resource("base"));
+    CHECK(robot->resource("ptu") != nullptr);
+    CHECK(robot->resource("arm") == nullptr);
+    CHECK(robot->laser() != nullptr);
+    CHECK(robot->camera() != nullptr);
+    auto* sr = dynamic_cast<sim::SimRobot*>(robot.get());
+    REQUIRE(sr != nullptr);
+    const bool omni = std::string(name) == "mary.xml";
+    CHECK((sr->simulator().params().platform.kind == sim::PlatformKind::Omni) == omni);
+    // Started at the named place.
+    const auto& w = sr->simulator().world();
+    const auto* start = w.place(omni ? "start" : "home");
+    REQUIRE(start != nullptr);
+    CHECK(sr->simulator().true_pose().x == start->x);
+    loop.run_for(1.0);
+    CHECK(sr->simulator().steps() == 50);  // 0.02 s steps
+  }
+}
+
+TEST_CASE("an unknown driver is an error that lists the known ones") {
+  hal::DriverRegistry registry;
+  sim::register_driver(registry);
+  auto cfg = parse("", "roboteq");
+  REQUIRE(cfg);
+  hal::VirtualLoop loop;
+  auto made = registry.create(*cfg.value, loop);
+  REQUIRE(std::holds_alternative<proto::Error>(made));
+  CHECK(std::get<proto::Error>(made).message == "robot 'r': unknown HAL driver 'roboteq' (registered: sim)");
+}
+
+TEST_CASE("bad driver parameters name the parameter") {
+  auto check = [](const std::string& params, const std::string& expect) {
+    auto cfg = parse(params);
+    REQUIRE(cfg);
+    auto s = sim::sim_setup_from_config(*cfg.value);
+    REQUIRE(std::holds_alternative<proto::Error>(s));
+    CHECK(std::get<proto::Error>(s).message.find(expect) != std::string::npos);
+  };
+  check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"max_speed\" value=\"fast\"/>",
+        "driver 'sim' parameter 'max_speed': 'fast' is not a number");
+  check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"max_speed\" value=\"50\"/>",
+        "parameter 'max_speed': 50 is outside [0.01, 5]");
+  check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"platform\" value=\"hovercraft\"/>",
+        "'hovercraft' is not one of rolloottori, differential, mary, omni");
+  check("", "needs parameter 'world'");
+  check("<Param name=\"world\" value=\"../worlds/missing.xml\"/>", "cannot open world file");
+  check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"start\" value=\"nowhere\"/>",
+        "'nowhere' is neither \"x, y[, theta]\" nor a place of the world");
+  auto ok = parse("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"start\" value=\"3, 6.5, 0.5\"/>");
+  REQUIRE(ok);
+  auto s = sim::sim_setup_from_config(*ok.value);
+  REQUIRE(std::holds_alternative<sim::SimSetup>(s));
+  CHECK(std::get<sim::SimSetup>(s).params.sim.start.y == 6.5);
+  CHECK(std::get<sim::SimSetup>(s).params.aliases.at("B") == "base");
+}
+
+TEST_CASE("robot config errors name file:line") {
+  auto cfg = proto::parse_robot_config("<Robot name=\"r\" time_scale=\"-2\">\n<Resource name=\"base\"/>\n</Robot>", "r.xml");
+  CHECK_FALSE(cfg);
+  REQUIRE(cfg.diagnostics.items.size() >= 2);
+  CHECK(cfg.diagnostics.items[0].str() == "r.xml:1: error: time_scale must be a positive number, got '-2'");
+  CHECK(cfg.diagnostics.items[1].str() == "r.xml:2: error: <Resource> 'base' needs an endpoint");
+  auto dup = proto::parse_robot_config(
+      "<Robot name=\"r\">\n<Resource name=\"base\" endpoint=\"e\"/>\n<Resource name=\"base\" endpoint=\"e\"/>\n<Gripper/>\n</Robot>", "r.xml");
+  CHECK_FALSE(dup);
+  CHECK(dup.diagnostics.items[0].str() == "r.xml:3: error: resource 'base' is defined twice");
+  CHECK(dup.diagnostics.items[1].str() == "r.xml:4: warning: unknown element <Gripper> in <Robot>");
+}
+
+TEST_CASE("time_scale: the simulator steps in robot time on a scaled real loop") {
+  auto cfg = parse("<Param name=\"world\" value=\"../worlds/mary_lab.xml\"/>");
+  REQUIRE(cfg);
+  hal::RealLoop loop(50.0);  // 50 robot seconds per wall-clock second
+  hal::DriverRegistry registry;
+  sim::register_driver(registry);
+  auto made = registry.create(*cfg.value, loop);
+  REQUIRE(std::holds_alternative<std::unique_ptr<hal::Robot>>(made));
+  auto* sr = dynamic_cast<sim::SimRobot*>(std::get<std::unique_ptr<hal::Robot>>(made).get());
+  REQUIRE(sr != nullptr);
+  // Stop once 5 robot seconds have been simulated (0.1 s of wall clock); no sleeps, the loop's
+  // own timer ends the run.
+  sr->simulator().on_step([&] {
+    if (sr->simulator().time() >= 5.0) loop.stop();
+  });
+  loop.run();
+  CHECK(sr->simulator().time() >= 5.0);
+  CHECK(sr->simulator().time() < 5.0 + 1e-6 + 0.02);
+  CHECK(loop.now() >= 5.0 - 0.05);
+}
