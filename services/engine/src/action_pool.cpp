@@ -76,7 +76,6 @@ struct ActionPool::PoolAction {
   proto::RemoteKind remote = proto::RemoteKind::None;
   std::string remote_pool;
   Id remote_id = 0;
-  std::optional<CandidateTerms> last_terms;
 };
 
 struct ActionPool::Execution {
@@ -166,6 +165,16 @@ const ActionPool::PoolAction* ActionPool::find(Id action) const {
 ActionPool::TaskState* ActionPool::find_task(Id task) {
   auto it = tasks_.find(task);
   return it == tasks_.end() ? nullptr : it->second.get();
+}
+
+void ActionPool::set_status(PoolAction& a, ActionStatus status) {
+  a.status = status;
+  hot_[index_.at(a.id)].status = status;
+}
+
+double ActionPool::effective_priority(const Hot& h, double now) const {
+  const double base = h.own_priority ? *h.own_priority : h.task->priority(config_.focus_bonus);
+  return base + config_.aging_rate * std::max(0.0, now - h.added_at);
 }
 
 double ActionPool::effective_priority(const PoolAction& a, double now) const {
@@ -303,9 +312,21 @@ Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const prot
   }
   // An Action with nothing to do and nowhere to go only holds its Task (thesis §5.2).
   if (def->plan.nodes.empty() && def->location.empty() && !def->object_id && a->remote == proto::RemoteKind::None)
-    a->status = ActionStatus::Placeholder;
+    a->status = ActionStatus::Placeholder;  // before its hot row exists
   const Id id = a->id;
   index_[id] = actions_.size();
+  Hot h;
+  h.id = id;
+  h.task = &task;
+  h.stats = a->stats;
+  h.target = &a->target;
+  h.added_at = a->added_at;
+  h.own_priority = a->own_priority;
+  h.status = a->status;
+  // Unmonitored/monitored remote Actions do not use this resource and a mutual original holds it
+  // where it is; objectID=1 never needs a context switch.
+  h.no_estimate = a->target.is_self() || a->remote != proto::RemoteKind::None;
+  hot_.push_back(h);
   actions_.push_back(std::move(a));
   ++task.live;
   emit(EventKind::ActionAdded, task.id, id, def->name);
@@ -393,9 +414,11 @@ void ActionPool::erase_action(Id id, EventKind why, const std::string& detail) {
   std::unique_ptr<PoolAction> a = std::move(actions_[pos]);
   if (pos + 1 != actions_.size()) {
     actions_[pos] = std::move(actions_.back());
+    hot_[pos] = hot_.back();
     index_[actions_[pos]->id] = pos;
   }
   actions_.pop_back();
+  hot_.pop_back();
   index_.erase(id);
   TaskState& task = *a->task;
   // A monitored placeholder or a mutual original takes its remote Action with it (thesis §5.6.1).
@@ -574,22 +597,20 @@ void ActionPool::select() {
   cand_.clear();
   cand_targets_.clear();
   est_slot_.clear();
-  for (std::size_t i = 0; i < actions_.size(); ++i) {
-    const PoolAction& a = *actions_[i];
-    const bool running = a.id == running_id;
-    if (!running && a.status != ActionStatus::Waiting) continue;
-    if (a.task->paused) continue;
+  // One pass over the contiguous hot rows; PoolAction itself is not touched while selecting.
+  ++selection_count_;
+  for (std::size_t i = 0; i < hot_.size(); ++i) {
+    const Hot& h = hot_[i];
+    const bool running = h.id == running_id;
+    if (!running && h.status != ActionStatus::Waiting) continue;
+    if (h.task->paused) continue;
     cand_.push_back(i);
-    // Unmonitored/monitored remote Actions do not use this resource; the running Action needs
-    // no more context switch once reserved; objectID=1 never does.
-    const bool no_estimate = a.target.is_self() || a.remote == proto::RemoteKind::Unmonitored ||
-                             a.remote == proto::RemoteKind::Monitored || a.remote == proto::RemoteKind::Mutual ||
-                             (running && exec_->stage != Stage::Reserving);
-    if (no_estimate) {
+    // The running Action needs no more context switch once reserved.
+    if (h.no_estimate || (running && exec_->stage != Stage::Reserving)) {
       est_slot_.push_back(kNoSlot);
     } else {
       est_slot_.push_back(cand_targets_.size());
-      cand_targets_.push_back(&a.target);
+      cand_targets_.push_back(h.target);
     }
   }
   if (cand_.empty()) return;
@@ -616,7 +637,7 @@ void ActionPool::select() {
   const bool exploratory = config_.policy == SelectionPolicy::Exploratory;
   std::size_t best = kNoSlot;
   for (std::size_t k = 0; k < cand_.size(); ++k) {
-    PoolAction& a = *actions_[cand_[k]];
+    Hot& a = hot_[cand_[k]];
     CandidateTerms& T = terms_[k];
     T.action = a.id;
     T.task = a.task->id;
@@ -645,7 +666,8 @@ void ActionPool::select() {
     T.lambda = T.p + std::exp(-T.t / tave);                                   // thesis eq. 5.1
     T.score = exploratory ? T.lambda - config_.exploration_weight * std::log1p(static_cast<double>(a.stats->selected))
                           : T.lambda;
-    a.last_terms = T;
+    a.terms_selection = selection_count_;
+    a.terms_index = static_cast<std::uint32_t>(k);
     if (!T.reachable) continue;
     if (best == kNoSlot) {
       best = k;
@@ -655,7 +677,7 @@ void ActionPool::select() {
     if (T.score > B.score) {
       best = k;
     } else if (T.score == B.score) {
-      const PoolAction& b = *actions_[cand_[best]];
+      const Hot& b = hot_[cand_[best]];
       if (a.added_at < b.added_at || (a.added_at == b.added_at && a.id < b.id)) best = k;
     }
   }
@@ -704,9 +726,9 @@ void ActionPool::start(PoolAction& a) {
   exec_->started_at = exec_->stage_started_at = now;
   exec_->t_p = a.stats->plan.mean;
   exec_->v_p = a.stats->plan.var;
-  if (a.last_terms) {
-    exec_->expected_tr = a.last_terms->t_r;
-    exec_->expected_vr = a.last_terms->v_r;
+  if (const Hot& h = hot_[index_.at(a.id)]; h.terms_selection == selection_count_ && h.terms_index < terms_.size()) {
+    exec_->expected_tr = terms_[h.terms_index].t_r;
+    exec_->expected_vr = terms_[h.terms_index].v_r;
   }
   ++a.stats->selected;
   TaskState& task = *a.task;
@@ -719,12 +741,12 @@ void ActionPool::start(PoolAction& a) {
     remote_->notify({RemoteNotice::Kind::Started, config_.name, task.origin->pool, task.origin->action, a.id, {}});
   if (a.remote == proto::RemoteKind::Unmonitored || a.remote == proto::RemoteKind::Monitored) {
     exec_->stage = Stage::Sending;
-    a.status = ActionStatus::Sending;
+    set_status(a, ActionStatus::Sending);
     send_remote(a);
     return;
   }
   exec_->stage = Stage::Reserving;
-  a.status = ActionStatus::Reserving;
+  set_status(a, ActionStatus::Reserving);
   emit(EventKind::Reserving, task.id, a.id, a.def->name);
   if (a.target.is_self() || a.remote == proto::RemoteKind::Mutual) {
     // objectID=1: no reservation. A mutual original keeps the resource where it is (SPEC §1.4).
@@ -761,7 +783,7 @@ void ActionPool::begin_el_start() {
   exec_->stage = Stage::ElStart;
   exec_->stage_started_at = loop_.now();
   exec_->stage_paused_total = 0;
-  a->status = ActionStatus::ElStart;
+  set_status(*a, ActionStatus::ElStart);
   const std::uint64_t gen = exec_->gen;
   run_interactions(a->def->el_start, *a, exec_->applied_start, [this, gen] {
     if (!exec_ || exec_->gen != gen) return;
@@ -786,7 +808,7 @@ void ActionPool::begin_plan() {
   exec_->stage = Stage::Plan;
   exec_->stage_started_at = loop_.now();
   exec_->stage_paused_total = 0;
-  a->status = ActionStatus::Running;
+  set_status(*a, ActionStatus::Running);
   emit(EventKind::Started, a->task->id, a->id, a->def->name);
   if (a->remote == proto::RemoteKind::Mutual) {
     send_remote(*a);  // the "aPlan" holds the resource until the remote Action ends
@@ -828,7 +850,7 @@ void ActionPool::plan_done(PlanResult result) {
 void ActionPool::begin_el_final() {
   PoolAction* a = find(exec_->action);
   exec_->stage = Stage::ElFinal;
-  a->status = ActionStatus::ElFinal;
+  set_status(*a, ActionStatus::ElFinal);
   const std::uint64_t gen = exec_->gen;
   std::vector<ElCommand> applied;  // ELfinal is the Action's effect; it is not undone
   run_interactions(a->def->el_final, *a, applied, [this, gen] {
@@ -847,7 +869,7 @@ void ActionPool::complete_running() {
 void ActionPool::finish_completed(Id id) {
   PoolAction* a = find(id);
   if (!a) return;
-  a->status = ActionStatus::Waiting;  // no longer running; erased below
+  set_status(*a, ActionStatus::Waiting);  // no longer running; erased below
   TaskState& task = *a->task;
   if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
     remote_->notify({RemoteNotice::Kind::Completed, config_.name, task.origin->pool, task.origin->action, id, {}});
@@ -909,7 +931,7 @@ void ActionPool::undo_running(const std::string& why) {
   undo_interactions(applied);
   PoolAction* a = find(id);
   if (!a) return;
-  a->status = ActionStatus::Waiting;  // back in the pool, unchanged: restarts from its reservation
+  set_status(*a, ActionStatus::Waiting);  // back in the pool, unchanged: restarts from its reservation
   a->remote_id = 0;
   emit(EventKind::Interrupted, a->task->id, id, a->def->name, why);
   if (a->task->origin && a->task->origin->kind != proto::RemoteKind::Unmonitored && remote_)
@@ -931,7 +953,7 @@ void ActionPool::handle_error(Id id, proto::Error error) {
   }
   if (a->remote_id && remote_ && a->remote == proto::RemoteKind::Mutual) remote_->remove(a->remote_pool, a->remote_id);
   a->remote_id = 0;
-  a->status = ActionStatus::Waiting;
+  set_status(*a, ActionStatus::Waiting);
   TaskState& task = *a->task;
   if (error.severity == proto::Severity::Recoverable) {
     // Recoverable: the Task is paused with its error until a user fixes it and resumes.
@@ -1111,7 +1133,7 @@ void ActionPool::send_remote(PoolAction& a) {
       return;
     }
     // Monitored: a placeholder stays until the remote Action completes; the resource is free.
-    sa->status = ActionStatus::RemotePending;
+    set_status(*sa, ActionStatus::RemotePending);
     exec_.reset();
     ++exec_gen_;
     schedule_selection();
@@ -1329,7 +1351,8 @@ std::optional<ActionInfo> ActionPool::action(Id id) const {
   info.name = a->def->name;
   info.status = a->status;
   info.priority = effective_priority(*a, loop_.now());
-  info.last_terms = a->last_terms;
+  if (const Hot& h = hot_[index_.at(id)]; h.terms_selection == selection_count_ && h.terms_index < terms_.size())
+    info.last_terms = terms_[h.terms_index];
   info.failures = a->failures;
   info.remote_pool = a->remote_pool;
   info.remote = a->remote;

@@ -16,6 +16,7 @@ class TestResource final : public hal::Resource {
   struct Calls {
     std::vector<std::vector<double>> reserves;  // target location of each reserve()
     std::vector<std::optional<proto::Id>> reserve_objects;
+    std::vector<std::vector<double>> reserve_sigmas;
     int cancels = 0, pauses = 0, resumes = 0;
     int batches = 0;               // estimate_batch calls
     std::size_t batch_size = 0;    // targets in the last one
@@ -39,6 +40,7 @@ class TestResource final : public hal::Resource {
   std::unique_ptr<hal::Reservation> reserve(const hal::Target& target, hal::ReserveDone done) override {
     calls.reserves.push_back(target.location);
     calls.reserve_objects.push_back(target.object_id);
+    calls.reserve_sigmas.push_back(target.sigma);
     if (!failures.empty()) {
       proto::Error e = failures.front();
       failures.pop_front();

@@ -77,7 +77,7 @@ struct ActionInfo {
   std::string name;
   ActionStatus status = ActionStatus::Waiting;
   double priority = 0;
-  std::optional<CandidateTerms> last_terms;  // from the latest selection it took part in
+  std::optional<CandidateTerms> last_terms;  // from the latest selection, if it was a candidate
   int failures = 0;
   std::string remote_pool;                   // remote Actions: where they go
   proto::RemoteKind remote = proto::RemoteKind::None;
@@ -177,6 +177,19 @@ class ActionPool {
   };
   struct TaskState;
   struct PoolAction;
+  // What selection reads of each Action, in one contiguous array parallel to actions_.
+  struct Hot {
+    Id id = 0;
+    TaskState* task = nullptr;
+    DefStats* stats = nullptr;
+    const hal::Target* target = nullptr;
+    double added_at = 0;
+    std::optional<double> own_priority;
+    ActionStatus status = ActionStatus::Waiting;
+    bool no_estimate = false;
+    std::uint32_t terms_index = 0;       // its row in terms_ ...
+    std::uint64_t terms_selection = 0;   // ... if it was a candidate of selection number this
+  };
   struct Execution;
   enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
 
@@ -192,6 +205,8 @@ class ActionPool {
   const PoolAction* find(Id action) const;
   TaskState* find_task(Id task);
   double effective_priority(const PoolAction& a, double now) const;
+  double effective_priority(const Hot& h, double now) const;
+  void set_status(PoolAction& a, ActionStatus status);
   DefStats& def_stats(const proto::Action& def);
 
   // selection and execution
@@ -236,6 +251,8 @@ class ActionPool {
   std::map<Id, std::unique_ptr<TaskState>> tasks_;
   // Dense storage so selection walks contiguous memory; index_ maps id → position.
   std::vector<std::unique_ptr<PoolAction>> actions_;
+  std::vector<Hot> hot_;
+  std::uint64_t selection_count_ = 0;
   std::unordered_map<Id, std::size_t> index_;
   std::map<std::string, std::unique_ptr<DefStats>> def_stats_;
   RunningStat reservation_stat_;

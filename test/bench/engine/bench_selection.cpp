@@ -1,0 +1,87 @@
+// Selection benchmark (SPEC §9): N base Actions at distinct locations, a straight-line travel
+// estimate (KinematicResource, one estimate_batch per selection), full re-selection by eq. 5.1
+// over all of them. Prints `selection N=<n> median_us=<x> p99_us=<y>` per N.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "actionpool/engine/action_pool.hpp"
+#include "actionpool/engine/kinematic_resource.hpp"
+#include "actionpool/engine/stats_store.hpp"
+
+using namespace actionpool;
+
+namespace {
+
+class IdleRunner final : public engine::PlanRunner {  // selection never gets that far here
+ public:
+  std::unique_ptr<engine::PlanRun> start(const proto::Plan&, const proto::ValueMap&,
+                                         std::function<void(engine::PlanResult)>) override {
+    return nullptr;
+  }
+};
+
+void run(int n, int iterations) {
+  hal::VirtualLoop loop;
+  engine::KinematicResource base(loop, engine::KinematicConfig{"base", {0, 0, 0}, 0.5, 0.0, 0.1});
+  IdleRunner runner;
+  engine::InMemoryStatsStore stats;
+  engine::PoolConfig cfg;
+  cfg.name = "base";
+  engine::ActionPool pool(cfg, loop, base, runner, stats);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> coord(0.0, 100.0), prio(0.0, 1.0);
+  proto::Action a;
+  a.name = "Photograph shelf";
+  a.time_mean = 3.0;
+  a.time_var = 0.5;
+  a.sigma = {0.1, 0.1, 0.2};
+  proto::PlanNode node;
+  node.name = "PS_uTaskSleep";
+  a.plan.nodes.push_back(node);
+  // A warehouse-like Task: one photo Action per shelf face, all in one set, plus a few single
+  // Actions of other priorities (each its own placeholder Task).
+  proto::Task task;
+  task.name = "Photograph every shelf";
+  task.priority = 0.5;
+  for (int i = 0; i < n; ++i) {
+    a.location = {coord(rng), coord(rng), 0.0};
+    proto::TaskEntry e;
+    e.filename = "Photograph.xml";
+    e.order = i;
+    e.action = a;
+    task.entries.push_back(std::move(e));
+  }
+  pool.pause();
+  if (!engine::ok(pool.add_task(std::move(task)))) return;
+  for (int i = 0; i < std::min(n, 10); ++i) {
+    a.location = {coord(rng), coord(rng), 0.0};
+    pool.add_action(a, prio(rng));
+  }
+  pool.resume();  // the pool is busy with the first choice from here on (its reservation never ends)
+  pool.select_now();
+  std::vector<double> us;
+  us.reserve(static_cast<std::size_t>(iterations));
+  for (int i = 0; i < iterations; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pool.select_now();
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  const double median = us[us.size() / 2];
+  const double p99 = us[std::min(us.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(us.size())))];
+  std::printf("selection N=%d median_us=%.1f p99_us=%.1f\n", n, median, p99);
+}
+
+}  // namespace
+
+int main() {
+  run(10, 5000);
+  run(1000, 2000);
+  run(10000, 300);
+  run(100000, 40);
+  return 0;
+}
