@@ -55,11 +55,14 @@ std::variant<WallShots, proto::Error> compute_wall_shots(const hal::WallPlane& w
   // nearest along the optical axis: depth >= d cos(vfov/2) (the perspective the stitching undoes).
   out.image_width = 2 * d * std::cos(out.image_fov_v / 2) * tan_h;
 
-  const std::vector<double> cols = spread(0, wall.width, out.image_width, p.overlap_h);
+  // The wall's edges are kept 2% of an image inside the outer images, not on their last pixel.
+  const double margin_h = 0.02 * out.image_width, margin_v = 0.02 * out.image_fov_v;
+  const std::vector<double> cols = spread(-margin_h, wall.width + margin_h, out.image_width, p.overlap_h);
   // Rows in elevation angle, so every image overlaps its neighbour by j of its field of view.
   const double bottom = wall.centre[2] - wall.height / 2, top = wall.centre[2] + wall.height / 2;
   const double h = camera.height_above_floor;
-  const std::vector<double> tilts = spread(std::atan2(bottom - h, d), std::atan2(top - h, d), out.image_fov_v, p.overlap_v);
+  const std::vector<double> tilts = spread(std::atan2(bottom - h, d) - margin_v, std::atan2(top - h, d) + margin_v,
+                                           out.image_fov_v, p.overlap_v);
   out.columns = static_cast<int>(cols.size());
   out.rows = static_cast<int>(tilts.size());
 
