@@ -1,5 +1,6 @@
 #include "actionpool/cli/validate.hpp"
 
+#include <algorithm>
 #include <set>
 #include <variant>
 
@@ -7,8 +8,33 @@
 
 namespace actionpool::cli {
 
-int validate_files(std::span<const std::filesystem::path> files, const proto::Library& library,
+namespace {
+
+// Folders stand for every *.xml file below them, in name order.
+std::vector<std::filesystem::path> expand(std::span<const std::filesystem::path> paths) {
+  std::vector<std::filesystem::path> files;
+  for (const std::filesystem::path& p : paths) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(p, ec)) {
+      files.push_back(p);
+      continue;
+    }
+    std::vector<std::filesystem::path> found;
+    for (auto it = std::filesystem::recursive_directory_iterator(p, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file(ec) && it->path().extension() == ".xml") found.push_back(it->path());
+    }
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+}  // namespace
+
+int validate_files(std::span<const std::filesystem::path> paths, const proto::Library& library,
                    std::ostream& out) {
+  const std::vector<std::filesystem::path> files = expand(paths);
   std::set<std::string> printed;  // an Action named by several Tasks reports its problems once
   std::size_t valid = 0, errors = 0, warnings = 0;
   for (const std::filesystem::path& file : files) {

@@ -72,6 +72,23 @@ TEST_CASE("the shipped files are valid; warnings do not make them invalid") {
   CHECK(r.lines[2] == "4 files checked: 4 valid, 0 invalid (0 errors, 2 warnings)");
 }
 
+TEST_CASE("every file shipped in the library folders is valid (folders stand for their *.xml)") {
+  std::ostringstream out;
+  const std::vector<fs::path> folders{kSource / "tasks/tasks", kSource / "tasks/actions", kSource / "tasks/els",
+                                      kSource / "tasks/worktasks"};
+  const int code = cli::validate_files(folders, proto::Library::shipped(kSource), out);
+  INFO(out.str());
+  CHECK(code == cli::kExitOk);
+  std::size_t xml_files = 0;
+  for (const auto& folder : folders) {
+    if (!fs::is_directory(folder)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(folder)) xml_files += e.path().extension() == ".xml";
+  }
+  REQUIRE(xml_files >= 4);
+  const std::string n = std::to_string(xml_files);
+  CHECK(out.str().find("\n" + n + " files checked: " + n + " valid, 0 invalid (0 errors,") != std::string::npos);
+}
+
 TEST_CASE("an invalid file makes the run fail, with file:line: error: lines") {
   const Result r = validate({data("bad_order.xml"), kSource / "tasks/actions/Sleep.xml", data("plan_no_start.xml")},
                             proto::Library::shipped(kSource));

@@ -3,6 +3,7 @@
 // extraction artefacts removed, see proto/XML.md).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -26,6 +27,16 @@ TEST_CASE("the sampleTask listing is the thesis' text, unclosed <Target> include
   CHECK(text.find("<Target id=\"1\" name=\"sleeper\" description=\"pseudo db id \">") != std::string::npos);
   CHECK(text.find("</Target>") == std::string::npos);
   CHECK(text.find("\n\npermanent=\"0\"") != std::string::npos);  // the blank lines are kept too
+}
+
+TEST_CASE("the Appendix B fixture is the listing minus the PDF-extraction artefacts only") {
+  const std::string text = read(xml_test::shipped("actions/Template.xml"));
+  CHECK(text.find("```") == std::string::npos);
+  CHECK(text.find("</pre>") == std::string::npos);
+  CHECK(text.find("comment= \"IDs will get actions\n   IDs, 0s will be independent\">") != std::string::npos);
+  CHECK(text.find("name=\"varName1\"\ndescription=\"Pseudo variable 1\"/>") != std::string::npos);
+  CHECK(text.rfind("<Action name=\"Template\" objectID=\"1\" id=\"123\" taskID=\"123\"\n", 0) == 0);
+  CHECK(std::count(text.begin(), text.end(), '\n') == 73);
 }
 
 TEST_CASE("sampleTask (§6.2.1) loads with every Table 6.2 attribute in the model") {

@@ -11,10 +11,10 @@
 
 namespace actionpool::cli {
 
-// Validates each file (its kind told by the root element) and resolves what it names against
-// library. Prints "file:line: error|warning: message" lines, each once, then a summary line.
+// Validates each file (its kind told by the root element; a folder stands for every *.xml below
+// it) and resolves what it names against library. Prints "file:line: error|warning: message" lines, each once, then a summary line.
 // Returns kExitOk when every file is valid (warnings allowed), kExitFailure otherwise.
-int validate_files(std::span<const std::filesystem::path> files, const proto::Library& library,
+int validate_files(std::span<const std::filesystem::path> paths, const proto::Library& library,
                    std::ostream& out);
 
 // The task library in `dir`: either a checkout (dir/tasks/actions exists) or the tasks folder
