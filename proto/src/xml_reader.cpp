@@ -156,6 +156,10 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
       doc->line_starts_.push_back(i + 1);
     }
   }
+  if (text.starts_with("\xff\xfe") || text.starts_with("\xfe\xff")) {
+    sink.error(1, "UTF-16 files are not supported; save the file as UTF-8");
+    return nullptr;
+  }
   if (const auto nul = text.find('\0'); nul != std::string_view::npos) {
     sink.error(doc->line_of_offset(static_cast<std::ptrdiff_t>(nul)),
                "not an XML text file: contains a NUL byte");

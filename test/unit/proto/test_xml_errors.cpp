@@ -210,6 +210,8 @@ TEST_CASE("hostile input gives an error, never a crash") {
     const auto nul = parse_task(std::string("<Task name='t'><Action filename='S.xml' order='0'/></Task>\0junk", 63));
     CHECK_FALSE(nul);
     CHECK(nul.diagnostics.items.at(0).message == "not an XML text file: contains a NUL byte");
+    const auto utf16 = parse_task(std::string("\xff\xfe<\0T\0", 6));
+    CHECK(utf16.diagnostics.items.at(0).message == "UTF-16 files are not supported; save the file as UTF-8");
   }
   SUBCASE("a million unknown attributes are reported, but not a million times") {
     std::string many = "<Task name='t'";
