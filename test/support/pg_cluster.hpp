@@ -73,6 +73,14 @@ class PgTestDatabase {
     if (r.empty() || r[0][0].is_null()) return "";
     return r[0][0].c_str();
   }
+  // The first column of every row, one per line (e.g. an EXPLAIN).
+  std::string lines(const std::string& sql) const {
+    pqxx::connection c(url_);
+    pqxx::nontransaction n(c);
+    std::string out;
+    for (const auto& row : n.exec(sql)) out += std::string(row[0].c_str()) + "\n";
+    return out;
+  }
   void exec(const std::string& sql) const {
     pqxx::connection c(url_);
     pqxx::nontransaction n(c);

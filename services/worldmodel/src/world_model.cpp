@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <set>
@@ -185,14 +186,20 @@ Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
     conn.prepare("wm_update", "UPDATE objects o SET " + kObjectSetClause +
                                   " FROM json_populate_recordset(NULL::objects, $1::json) r WHERE o.id = r.id");
     // Candidates from the GiST index on point(world_x, world_y), then the exact sphere test.
-    conn.prepare("wm_near",
+    auto typed = [](std::string sql) {  // every parameter typed, so the operators resolve
+      for (const char* p : {"$1", "$2", "$3", "$4"})
+        for (auto at = sql.find(p); at != std::string::npos; at = sql.find(p, at + 10))
+          sql.replace(at, 2, std::string(p) + "::float8");
+      return sql;
+    };
+    conn.prepare("wm_near", typed(
                  "SELECT " + kObjectSelect + " FROM objects o"
                  " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $4, $2 - $4), point($1 + $4, $2 + $4))"
                  " AND (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3) <= $4 * $4"
-                 " AND ($5 = '' OR o.class = $5)"
+                 " AND ($5::text = '' OR o.class = $5::text)"
                  " ORDER BY (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
-                 "   + (o.world_z - $3) * (o.world_z - $3), o.id");
+                 "   + (o.world_z - $3) * (o.world_z - $3), o.id"));
   } catch (const std::exception& e) {
     return db_error(e, "preparing the world-model statements");
   }
@@ -205,25 +212,64 @@ const WorldModel::Options& WorldModel::options() const { return impl_->opt; }
 // ---- objects ------------------------------------------------------------------------------------
 
 Result<Object> WorldModel::create(const Object& in) {
-  return guard("creating an object", [&]() -> Result<Object> {
-    Object o = in;
-    if (o.time == 0) o.time = now();
-    if (o.id == kRobotId) return conflict("object id 1 is reserved for the robot (0 = world)");
-    if (auto e = validate(o)) return *e;
-    WriteTx tx(*impl_->conn, true);
-    if (!load_one(tx.w, o.node)) return invalid("parent node " + std::to_string(o.node) + " does not exist");
-    if (o.id == 0) {
-      o.id = tx.w.exec1("SELECT nextval('objects_id_seq')")[0].as<Id>();
-    } else {
-      if (load_one(tx.w, o.id)) return conflict("object id " + std::to_string(o.id) + " already exists");
-      tx.w.exec_params("SELECT setval('objects_id_seq', greatest($1, (SELECT last_value FROM objects_id_seq)))", o.id);
+  auto r = create_all(std::span<const Object>(&in, 1));
+  if (!r) return r.error();
+  return std::move(r->front());
+}
+
+Result<std::vector<Object>> WorldModel::create_all(std::span<const Object> batch) {
+  return guard("creating objects", [&]() -> Result<std::vector<Object>> {
+    std::vector<Object> objs(batch.begin(), batch.end());
+    std::set<Id> explicit_ids;
+    auto which = [&](std::size_t i) { return objs.size() > 1 ? "object #" + std::to_string(i) + " of the batch: " : std::string(); };
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      Object& o = objs[i];
+      if (o.time == 0) o.time = now();
+      if (o.id == kRobotId) return conflict(which(i) + "object id 1 is reserved for the robot (0 = world)");
+      if (auto e = validate(o)) return Error{e->code, which(i) + e->message};
+      if (o.id != 0 && !explicit_ids.insert(o.id).second)
+        return conflict(which(i) + "object id " + std::to_string(o.id) + " appears twice");
     }
-    if (o.name.empty()) o.name = "object" + std::to_string(o.id);
-    o.version = 1;
-    o.has_pic_front = o.has_pic_back = false;
-    auto out = commit_objects(tx, {{o.id, o}}, {o.id});
+    WriteTx tx(*impl_->conn, true);
+    std::vector<Id> wanted(explicit_ids.begin(), explicit_ids.end());
+    for (const Object& o : objs) wanted.push_back(o.node);
+    auto existing = load(tx.w, wanted);
+    for (Id id : explicit_ids)
+      if (existing.count(id)) return conflict("object id " + std::to_string(id) + " already exists");
+    std::set<Id> known;  // parents available to the objects that follow
+    for (const auto& [id, o] : existing) known.insert(id);
+    // Explicit ids first move the sequence past them, so generated ids never collide.
+    if (!explicit_ids.empty())
+      tx.w.exec_params("SELECT setval('objects_id_seq', greatest($1, (SELECT last_value FROM objects_id_seq)))",
+                       *explicit_ids.rbegin());
+    std::size_t autos = std::count_if(objs.begin(), objs.end(), [](const Object& o) { return o.id == 0; });
+    std::vector<Id> fresh;
+    if (autos > 0)
+      for (const auto& row : tx.w.exec_params("SELECT nextval('objects_id_seq') FROM generate_series(1, $1)",
+                                              static_cast<std::int64_t>(autos)))
+        fresh.push_back(row[0].as<Id>());
+    std::size_t next_fresh = 0;
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+      Object& o = objs[i];
+      if (!known.count(o.node)) return invalid(which(i) + "parent node " + std::to_string(o.node) + " does not exist");
+      if (o.id == 0) o.id = fresh.at(next_fresh++);
+      known.insert(o.id);
+      if (o.name.empty()) o.name = "object" + std::to_string(o.id);
+      o.version = 1;
+      o.has_pic_front = o.has_pic_back = false;
+    }
+    std::map<Id, Object> by_id;
+    std::set<Id> created;
+    for (const Object& o : objs) {
+      by_id.emplace(o.id, o);
+      created.insert(o.id);
+    }
+    auto out = commit_objects(tx, std::move(by_id), created);
     tx.commit();
-    return out.at(o.id);
+    std::vector<Object> result;
+    result.reserve(objs.size());
+    for (const Object& o : objs) result.push_back(out.at(o.id));
+    return result;
   });
 }
 

@@ -56,6 +56,9 @@ class WorldModel {
   // ---- objects --------------------------------------------------------------------------------
   // Creates the object under its parent; returns it as stored (id, version, world pose).
   Result<Object> create(const Object& object);
+  // Creates many in one transaction (e.g. loading a world): all or none. A parent may be an
+  // earlier object of the same batch (give it an explicit id).
+  Result<std::vector<Object>> create_all(std::span<const Object> objects);
   Result<Object> get(Id id);
   // Atomic read-modify-write: `edit` sees the stored object and changes it; the result is
   // validated and written with the world frame of it and its subtree. Changing id is refused.
