@@ -2,6 +2,8 @@
 // with their severity, and the guard against zero-time loops.
 #include "interpreter_fixture.hpp"
 
+#include <functional>
+
 using namespace aptest;
 
 namespace {
@@ -237,4 +239,113 @@ TEST_CASE("a finite zero-time loop of 1000 turns completes with the right count"
   CHECK(f.ret("var_n") == Value(1000));
   // 3002 transitions at 256 per turn: 11 yields of 1 ms.
   CHECK(f.done_at == doctest::Approx(0.011));
+}
+
+namespace {
+
+// PS_uTaskReenter: calls `inside` from its start hook (as a uTask that calls back into the pool
+// would), then runs for 2 s; counts its hooks.
+struct Reenter final : hal::UTask {
+  std::function<void(hal::UTaskContext&)> inside;
+  std::shared_ptr<ProbeLog> log;
+  hal::Step start(hal::UTaskContext& ctx) override {
+    ++log->starts;
+    inside(ctx);
+    return hal::Step::running(ctx.loop.now() + 2.0);
+  }
+  hal::Step step(hal::UTaskContext& ctx) override {
+    ++log->steps;
+    log->step_times.push_back(ctx.loop.now());
+    return hal::Step::running(ctx.loop.now() + 2.0);  // never done by itself: a test ends it
+  }
+  void pause(hal::UTaskContext&) override { ++log->pauses; }
+  void resume(hal::UTaskContext&) override { ++log->resumes; }
+  void abort(hal::UTaskContext&) override { ++log->aborts; }
+};
+
+void add_reenter(Fixture& f, std::function<void(hal::UTaskContext&)> inside) {
+  auto log = f.probe;
+  f.utasks.add({"Reenter", "", "test", {}, {}}, [log, inside] {
+    auto t = std::make_unique<Reenter>();
+    t->inside = inside;
+    t->log = log;
+    return t;
+  });
+}
+
+}  // namespace
+
+TEST_CASE("abort from inside a uTask's own hook interrupts it once, after the hook returns") {
+  Fixture f;
+  add_reenter(f, [&](hal::UTaskContext&) {
+    f.run->abort();
+    CHECK(f.probe->aborts == 0);  // not while its start hook is still running
+  });
+  f.start(single(N(0, "PS_uTaskReenter")));
+  CHECK(f.loop.run_until_idle());
+  CHECK(f.probe->starts == 1);
+  CHECK(f.probe->aborts == 1);
+  CHECK(f.probe->steps == 0);
+  CHECK(f.done_calls == 0);
+}
+
+TEST_CASE("pause from inside a uTask's hook takes effect when the hook returns; resume continues") {
+  Fixture f;
+  add_reenter(f, [&](hal::UTaskContext&) { f.run->pause(); });
+  f.start(single(N(0, "PS_uTaskReenter")));
+  f.loop.run_until(10.0);
+  CHECK(f.probe->pauses == 1);
+  CHECK(f.probe->steps == 0);
+  CHECK(f.loop.pending() == 0);
+  f.run->resume();
+  f.loop.run_until(10.5);
+  CHECK(f.probe->resumes == 1);
+  CHECK(f.probe->step_times == std::vector<double>{10.0});
+  f.run->abort();
+  CHECK(f.probe->aborts == 1);
+  CHECK(f.done_calls == 0);
+}
+
+TEST_CASE("wake() from inside start steps the uTask on the next turn instead of at its requested time") {
+  Fixture f;
+  add_reenter(f, [](hal::UTaskContext& ctx) { ctx.wake(); });
+  f.start(single(N(0, "PS_uTaskReenter")));
+  f.loop.run_until(1.0);
+  CHECK(f.probe->step_times == std::vector<double>{0.0});
+  f.run->abort();
+}
+
+TEST_CASE("a stale wake() of a finished uTask does not step the next one") {
+  Fixture f;
+  std::function<void()> stale;
+  add_reenter(f, [&](hal::UTaskContext&) {});
+  // A uTask that keeps its wake callback and ends at once, then the long-running Reenter.
+  struct Keeper final : hal::UTask {
+    std::function<void()>* out;
+    hal::Step start(hal::UTaskContext& ctx) override {
+      *out = ctx.wake;
+      return hal::Step::done();
+    }
+    hal::Step step(hal::UTaskContext&) override { return hal::Step::done(); }
+  };
+  f.utasks.add({"Keeper", "", "test", {}, {}}, [&stale] {
+    auto k = std::make_unique<Keeper>();
+    k->out = &stale;
+    return k;
+  });
+  Plan p;
+  p.nodes = {Start(), N(1, "PS_uTaskKeeper"), N(2, "PS_uTaskReenter"), Final(9)};
+  p.connections = {C(0, 1), C(1, 2), C(2, 9)};
+  f.start(p);
+  f.loop.run_until(0.5);
+  REQUIRE(stale);
+  stale();
+  f.loop.run_until(1.0);
+  CHECK(f.probe->steps == 0);  // Reenter still waits for its own time (2.0)
+  f.loop.run_until(2.0);
+  CHECK(f.probe->step_times == std::vector<double>{2.0});
+  f.run->abort();
+  f.run.reset();
+  stale();  // after the run is gone: nothing happens, nothing crashes
+  CHECK(f.loop.run_until_idle());
 }
