@@ -1,0 +1,84 @@
+// Change events: gap-free sequence numbers in commit order, snapshot + changes for late joiners,
+// a feed woken by NOTIFY, pruning that tells a reader it fell behind.
+#include <thread>
+
+#include "actionpool/worldmodel/change_feed.hpp"
+#include "wm_fixture.hpp"
+
+TEST_CASE("every change gets the next sequence number with its kind and the object's version") {
+  WmFixture f("changes_seq");
+  CHECK(f.model.sequence().value() == 0);
+  auto a = f.make("a", 0, 1, 1);
+  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.name = "a2"; }));
+  REQUIRE(!f.model.remove(a.id));
+  auto c = f.model.changes_since(0).value();
+  REQUIRE(c.size() == 3);
+  CHECK(c[0].seq == 1);
+  CHECK(c[0].kind == wm::ChangeKind::Created);
+  CHECK(c[0].version == 1);
+  CHECK(c[1].seq == 2);
+  CHECK(c[1].kind == wm::ChangeKind::Updated);
+  CHECK(c[1].version == 2);
+  CHECK(c[2].kind == wm::ChangeKind::Deleted);
+  CHECK(c[2].object == a.id);
+  CHECK(f.model.changes_since(2).value().size() == 1);
+  CHECK(f.model.sequence().value() == 3);
+
+  // Refused writes take no number.
+  CHECK(!f.model.update(a.id, [](wm::Object&) {}));
+  CHECK(f.model.sequence().value() == 3);
+}
+
+TEST_CASE("a late joiner takes a snapshot, then applies the changes after its sequence number") {
+  WmFixture f("changes_snapshot");
+  f.make("a", 0, 1, 1);
+  auto b = f.make("b", 0, 2, 2);
+  auto snap = f.model.snapshot().value();
+  CHECK(snap.seq == 2);
+  CHECK(snap.objects.size() == 4);
+  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.place.x = 5; }));
+  auto after = f.model.changes_since(snap.seq).value();
+  REQUIRE(after.size() == 1);
+  CHECK(after[0].object == b.id);
+  CHECK(after[0].version == 2);
+
+  REQUIRE(!f.model.prune_changes(2));
+  auto behind = f.model.changes_since(0);
+  REQUIRE(!behind);
+  CHECK(behind.error().code == wm::ErrorCode::Conflict);
+  CHECK(behind.error().message.find("were pruned; take a snapshot") != std::string::npos);
+  CHECK(f.model.changes_since(2).value().size() == 1);
+}
+
+TEST_CASE("the change feed wakes on NOTIFY and returns every change of another connection in order") {
+  WmFixture f("changes_feed");
+  auto feed = wm::ChangeFeed::open(f.db.url(), f.model.sequence().value()).value();
+  auto none = feed.next(std::chrono::milliseconds(20));
+  REQUIRE(none);
+  CHECK(none->empty());
+
+  const std::string url = f.db.url();
+  constexpr int kWrites = 50;
+  std::thread writer([&] {
+    auto m = wm::WorldModel::open(url).value();
+    for (int i = 0; i < kWrites; ++i) {
+      wm::Object o;
+      o.node = 0;
+      REQUIRE(m.create(o));
+    }
+  });
+  std::vector<wm::Change> seen;
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (seen.size() < kWrites && std::chrono::steady_clock::now() < deadline) {
+    auto r = feed.next(std::chrono::seconds(5));
+    REQUIRE_MESSAGE(r, r.error().message);
+    seen.insert(seen.end(), r->begin(), r->end());
+  }
+  writer.join();
+  REQUIRE(seen.size() == kWrites);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    CHECK(seen[i].seq == static_cast<std::int64_t>(i + 1));
+    CHECK(seen[i].kind == wm::ChangeKind::Created);
+  }
+  CHECK(feed.last_seq() == kWrites);
+}

@@ -1,0 +1,94 @@
+// Learned statistics (SPEC §1.7) persist by key and survive a new connection; the execution log
+// is append-only: the database refuses UPDATE, DELETE and TRUNCATE.
+#include <cmath>
+
+#include "actionpool/worldmodel/execution_log.hpp"
+#include "actionpool/worldmodel/stats_store.hpp"
+#include <doctest/doctest.h>
+
+#include "pg_cluster.hpp"
+
+namespace wm = actionpool::worldmodel;
+
+TEST_CASE("learned statistics: save, load by key and scope, survive reopening, bad values refused") {
+  actionpool::test::PgTestDatabase db("stats");
+  {
+    auto s = wm::PgStatsStore::open(db.url()).value();
+    CHECK(!s.load(wm::StatScope::Action, "goto_kitchen").value());
+    REQUIRE(!s.save(wm::StatScope::Action, "goto_kitchen", {12.5, 4.0, 3}));
+    REQUIRE(!s.save(wm::StatScope::Resource, "goto_kitchen", {1.0, 0.5, 7}));  // same key, other scope
+    REQUIRE(!s.save(wm::StatScope::Action, "goto_kitchen", {13.0, 3.5, 4}));   // overwrite
+    REQUIRE(!s.save(wm::StatScope::Action, "take_image", {2.0, 0.1, 1}));
+  }
+  auto s = wm::PgStatsStore::open(db.url()).value();
+  auto g = s.load(wm::StatScope::Action, "goto_kitchen").value();
+  REQUIRE(g);
+  CHECK(g->mean == 13.0);
+  CHECK(g->variance == 3.5);
+  CHECK(g->count == 4);
+  CHECK(s.load(wm::StatScope::Resource, "goto_kitchen").value()->count == 7);
+  auto all = s.load_all(wm::StatScope::Action).value();
+  CHECK(all.size() == 2);
+  CHECK(all.at("take_image").mean == 2.0);
+
+  const std::string before = db.scalar("SELECT string_agg(t::text, '|' ORDER BY key, scope) FROM learned_stats t");
+  auto e = s.save(wm::StatScope::Action, "goto_kitchen", {std::nan(""), 1, 1});
+  REQUIRE(e);
+  CHECK(e->message == "statistics of 'goto_kitchen': mean is not finite");
+  CHECK(s.save(wm::StatScope::Action, "goto_kitchen", {1, -1, 1})->code == wm::ErrorCode::InvalidArgument);
+  CHECK(s.save(wm::StatScope::Action, "", {1, 1, 1}));
+  CHECK(s.save(wm::StatScope::Action, "x", {1, 1, -3}));
+  CHECK(db.scalar("SELECT string_agg(t::text, '|' ORDER BY key, scope) FROM learned_stats t") == before);
+  REQUIRE(!s.erase(wm::StatScope::Action, "take_image"));
+  CHECK(!s.load(wm::StatScope::Action, "take_image").value());
+}
+
+TEST_CASE("the execution log appends and reads in order, and refuses UPDATE, DELETE and TRUNCATE") {
+  actionpool::test::PgTestDatabase db("exelog");
+  auto log = wm::ExecutionLog::open(db.url()).value();
+  wm::LogEntry e;
+  e.time = 12.5;
+  e.resource = "base";
+  e.task_id = 7;
+  e.action_id = 3;
+  e.event = "selected";
+  e.detail = R"({"value": 0.8, "estimate": [4.2, 0.3]})";
+  auto id1 = log.append(e).value();
+  e.event = "started";
+  e.action_id.reset();
+  e.detail = "{}";
+  auto id2 = log.append(e).value();
+  CHECK(id2 > id1);
+  auto rows = log.read().value();
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].event == "selected");
+  CHECK(rows[0].task_id == 7);
+  CHECK(rows[0].action_id == 3);
+  CHECK(rows[0].detail.find("\"value\": 0.8") != std::string::npos);
+  CHECK(!rows[1].action_id);
+  CHECK(log.read(id1).value().size() == 1);
+
+  const std::string before = db.scalar("SELECT string_agg(t::text, '|' ORDER BY id) FROM execution_log t");
+  auto refused = [&](const std::string& sql) {
+    try {
+      db.exec(sql);
+      FAIL("the database accepted: " << sql);
+    } catch (const std::exception& ex) {
+      CHECK_MESSAGE(std::string(ex.what()).find("execution_log is append-only") != std::string::npos, ex.what());
+    }
+  };
+  refused("UPDATE execution_log SET event = 'forged'");
+  refused("DELETE FROM execution_log");
+  refused("TRUNCATE execution_log");
+  CHECK(db.scalar("SELECT string_agg(t::text, '|' ORDER BY id) FROM execution_log t") == before);
+
+  wm::LogEntry bad = e;
+  bad.detail = "[1, 2";
+  auto r = log.append(bad);
+  REQUIRE(!r);
+  CHECK(r.error().message == "execution log: detail is not a JSON object");
+  bad = e;
+  bad.time = std::nan("");
+  CHECK(!log.append(bad));
+  CHECK(log.read().value().size() == 2);
+}
