@@ -17,7 +17,7 @@ constexpr std::string_view kUsage =
     "usage: actionpool demo [--root DIR] [--until SECONDS] [--winners-only]\n"
     "\n"
     "Runs one base Action pool on simulated time (no simulator needed: straight-line motion at\n"
-    "0.5 m/s): the shipped periodic Task 'patrol', then 'fetchDrink' (higher priority, preempts\n"
+    "1 m/s): the shipped periodic Task 'patrol', then 'fetchDrink' (higher priority, preempts\n"
     "it; water or coffee, whichever is cheaper from where the robot is), then the single Action\n"
     "'CheckStove'. Every pool event is printed with its time stamp, selections with the λ terms\n"
     "of thesis eq. 5.1 for every candidate.\n"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "actionpool/proto/xml.hpp"
@@ -15,6 +16,12 @@ constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
 proto::Error make_error(std::string message, std::string source,
                         proto::Severity severity = proto::Severity::Fatal) {
   return proto::Error{std::move(message), severity, std::move(source)};
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
 }
 
 proto::Value param_value(const proto::Parameter& p) {
@@ -132,6 +139,10 @@ void ActionPool::add_observer(PoolObserver* observer) {
 }
 void ActionPool::remove_observer(PoolObserver* observer) {
   observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
+bool ActionPool::is_me(const std::string& pool) const {
+  return pool == config_.name || std::find(config_.aliases.begin(), config_.aliases.end(), pool) != config_.aliases.end();
 }
 
 std::string ActionPool::definition_key(const proto::Action& action) {
@@ -306,7 +317,7 @@ Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const prot
     }
   }
   const std::optional<std::string> pool = entry && entry->pool ? entry->pool : def->pool;
-  if (pool && !pool->empty() && *pool != config_.name) {
+  if (pool && !pool->empty() && !is_me(*pool)) {
     a->remote_pool = *pool;
     a->remote = entry && entry->remote != proto::RemoteKind::None ? entry->remote : config_.default_remote;
   }
@@ -522,7 +533,7 @@ Status ActionPool::set_priority(Id id, double priority) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
   task->base_priority = priority;
-  emit(EventKind::PriorityChanged, id, 0, task->def->name, std::to_string(task->priority(config_.focus_bonus)));
+  emit(EventKind::PriorityChanged, id, 0, task->def->name, number(task->priority(config_.focus_bonus)));
   schedule_selection();
   return std::nullopt;
 }
@@ -735,7 +746,7 @@ void ActionPool::start(PoolAction& a) {
   if (!task.focused) {  // focus: stick to what was started (thesis §5.2)
     task.focused = true;
     if (config_.focus_bonus != 0)
-      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, std::to_string(task.priority(config_.focus_bonus)));
+      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, number(task.priority(config_.focus_bonus)));
   }
   if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
     remote_->notify({RemoteNotice::Kind::Started, config_.name, task.origin->pool, task.origin->action, a.id, {}});
@@ -1236,7 +1247,7 @@ Status ActionPool::apply_response(const proto::Response& r, const ElContext& fro
     record_error(from.task, from.action, e);
     return e;
   };
-  if (!r.pool.empty() && r.pool != config_.name) return fail("addressed to pool '" + r.pool + "', not '" + config_.name + "'");
+  if (!r.pool.empty() && !is_me(r.pool)) return fail("addressed to pool '" + r.pool + "', not '" + config_.name + "'");
   const Id task = r.task_id.value_or(from.task);
   const Id action = r.action_id.value_or(from.action);
   const std::string& c = r.command;

@@ -102,7 +102,7 @@ std::string format_event(const PoolEvent& e) {
 
 int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
   hal::VirtualLoop loop;
-  KinematicResource base(loop, KinematicConfig{"base", {0, 0, 0}, 0.5, 1.0, 0.1});
+  KinematicResource base(loop, KinematicConfig{"base", {0, 0, 0}, 1.0, 1.0, 0.1});
   std::unique_ptr<PlanRunner> runner = o.make_runner ? o.make_runner(loop) : nullptr;
   if (!runner) runner = std::make_unique<FixedDurationRunner>(loop);
   InMemoryStatsStore stats;
@@ -115,7 +115,7 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
   Printer printer(out, o.all_candidates);
   pool.add_observer(&printer);
 
-  out << "ActionPool demo: one base pool (straight-line motion at 0.5 m/s, turning at 1 rad/s), "
+  out << "ActionPool demo: one base pool (straight-line motion at 1 m/s, turning at 1 rad/s), "
          "greedy selection by thesis eq. 5.1\n";
   auto patrol = pool.add_task_file("patrol");
   if (!ok(patrol)) {

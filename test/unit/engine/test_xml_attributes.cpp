@@ -69,7 +69,7 @@ TEST_CASE("Task priority, Action location, sigma, time and lambda") {
   CHECK(f.resource.calls.reserves[0] == std::vector<double>{3, 4, 0});
   CHECK(f.resource.calls.reserve_sigmas[0] == std::vector<double>{0.2, 0.3, 0.4});  // sigma
   // lambda="0.5": one observation of 2 s moves the mean halfway from the prior 10
-  const auto st = f.pool->plan_stats("Go");
+  const auto st = f.pool->plan_stats(engine::ActionPool::definition_key(a));
   REQUIRE(st);
   CHECK(st->mean == doctest::Approx(6.0));
 }
@@ -189,4 +189,47 @@ TEST_CASE("the shipped demo Tasks load by name through the library") {
   CHECK(engine::error(missing).message.find("noSuchTask.xml") != std::string::npos);
   auto traversal = f.pool->add_task_file("../../etc/passwd");
   CHECK(!engine::ok(traversal));
+}
+
+TEST_CASE("EL responses that name files: addAction, addTask and addEL load them from the library") {
+  auto cfg = PoolFixture::default_config();
+  cfg.aliases = {"PS"};  // the shipped files call the base pool PS
+  cfg.library = proto::Library::shipped(ACTIONPOOL_SOURCE_DIR);
+  PoolFixture f(cfg);
+  const auto task = f.add_task(make_task("host", 0.2, {entry(make_action("long", {0, 0}, 50.0), 0)}));
+  f.loop.run_until(1.0);
+  const engine::ElContext ctx{task, f.pool->task(task)->actions.at(0), 4};
+
+  proto::Response add_action;
+  add_action.command = "addAction";
+  add_action.filename = "Sleep.xml";
+  add_action.pool = "PS";
+  add_action.priority = 5.0;
+  REQUIRE(!f.pool->apply_response(add_action, ctx));
+  const auto info = f.pool->task(task);
+  REQUIRE(info->actions.size() == 2);  // added to the EL's Task
+  f.loop.run_until(1.0);
+  CHECK(f.events.last(EventKind::Selected)->name == "Sleep");  // and, with priority 5, it preempts
+
+  proto::Response add_task;
+  add_task.command = "addTask";
+  add_task.filename = "fetchDrink.xml";
+  REQUIRE(!f.pool->apply_response(add_task, ctx));
+  CHECK(f.pool->tasks().size() == 2);
+
+  proto::Response add_el;
+  add_el.command = "addEL";
+  add_el.filename = "ELtest.xml";
+  add_el.el_id = 7;
+  REQUIRE(!f.pool->apply_response(add_el, ctx));
+  CHECK(f.els.running.count({task, 7}) == 1);
+  CHECK(f.pool->task(task)->els == std::vector<int>{7});
+
+  proto::Response bad = add_action;
+  bad.filename = "NoSuch.xml";
+  auto s = f.pool->apply_response(bad, ctx);
+  REQUIRE(s);
+  CHECK(s->message.find("NoSuch.xml") != std::string::npos);
+  REQUIRE(!f.pool->remove_task(task));
+  CHECK(f.els.running.count({task, 7}) == 0);  // the Task's ELs go with it
 }

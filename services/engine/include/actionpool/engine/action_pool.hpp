@@ -30,6 +30,7 @@ namespace actionpool::engine {
 
 struct PoolConfig {
   std::string name = "base";          // the resource's (and pool's) name
+  std::vector<std::string> aliases;   // other names files use for it (the thesis' "PS" for the base)
   SelectionPolicy policy = SelectionPolicy::Greedy;
   std::uint64_t seed = 1;             // roulette RNG
   double focus_bonus = 0.1;           // added to a Task's priority once its first Action starts
@@ -168,6 +169,7 @@ class ActionPool {
   // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
   void select_now();
   static std::string definition_key(const proto::Action& action);
+  bool is_me(const std::string& pool) const;  // its name or one of its aliases
 
  private:
   struct DefStats {

@@ -22,7 +22,7 @@ std::string format_event(const PoolEvent& event);
 struct DemoOptions {
   std::filesystem::path repo_root;   // holds tasks/ (the shipped library)
   double until = 90.0;               // simulated seconds
-  double fetch_drink_at = 14.0;      // when the higher-priority Task is added
+  double fetch_drink_at = 12.0;      // when the higher-priority Task is added
   double check_stove_at = 30.0;      // when the low-priority single Action is added
   bool all_candidates = true;        // print every candidate's λ terms under a selection
   // Makes the aPlan runner on the demo's loop; nullptr = a fixed-duration runner that waits the
