@@ -260,3 +260,27 @@ TEST_CASE("node events name the path and the robot time of entry") {
   CHECK(f.events[3].node_id == 4);
   CHECK(f.events[3].time == doctest::Approx(5.0));
 }
+
+TEST_CASE("the interpreter runs on a RealLoop too (scaled wall clock, done on the loop thread)") {
+  hal::RealLoop loop(1000.0);  // 5 s of robot time in about 5 ms
+  test::TestRobot robot;
+  hal::UTaskRegistry utasks;
+  utasks::register_basic_utasks(utasks);
+  engine::Interpreter interpreter(loop, robot, utasks);
+  std::optional<engine::PlanResult> result;
+  double started = 0, ended = 0;
+  std::unique_ptr<engine::PlanRun> run;
+  loop.post([&] {
+    started = loop.now();
+    run = interpreter.start(appendix_b(), {}, [&](engine::PlanResult r) {
+      ended = loop.now();
+      result = std::move(r);
+      loop.stop();
+    });
+  });
+  loop.call_at(1000.0, [&] { loop.stop(); });  // a broken run fails the test instead of hanging it
+  loop.run();
+  REQUIRE(result);
+  CHECK_FALSE(result->error);
+  CHECK(ended - started >= 5.0);
+}

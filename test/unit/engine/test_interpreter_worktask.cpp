@@ -257,3 +257,30 @@ TEST_CASE("LibraryWorkTaskSource loads <name>.xml from the worktask folders once
   CHECK_FALSE(result->error);
   CHECK(loop.now() == doctest::Approx(2.0));
 }
+
+TEST_CASE("the shipped workTask SleepRepeat loads without warnings and runs from the library") {
+  const auto library = proto::Library::shipped(ACTIONPOOL_SOURCE_DIR);
+  auto loaded = proto::load_plan(std::filesystem::path(ACTIONPOOL_SOURCE_DIR) / "tasks/worktasks/SleepRepeat.xml");
+  INFO(loaded.diagnostics.str());
+  REQUIRE(loaded);
+  CHECK(loaded.diagnostics.items.empty());
+
+  engine::LibraryWorkTaskSource source(library);
+  hal::VirtualLoop loop;
+  test::TestRobot robot;
+  hal::UTaskRegistry utasks;
+  utasks::register_basic_utasks(utasks);
+  engine::Interpreter interpreter(loop, robot, utasks, &source);
+  Plan p = single(N(0, "SleepRepeat", "WorkTask",
+                    {P("times", ValueType::Integer, "var_times"), P("sleepTime", ValueType::Double, "2")},
+                    {P("done", ValueType::Integer, "var_done")}));
+  p.parameters = {P("var_times", ValueType::Integer, "1")};
+  p.return_values = {P("var_done", ValueType::Integer, "")};
+  std::optional<engine::PlanResult> result;
+  auto run = interpreter.start(p, {{"var_times", 3}}, [&](engine::PlanResult r) { result = std::move(r); });
+  loop.run_until_idle();
+  REQUIRE(result);
+  REQUIRE_FALSE(result->error);
+  CHECK(result->returns.at("var_done") == Value(3));
+  CHECK(loop.now() == doctest::Approx(6.0));
+}
