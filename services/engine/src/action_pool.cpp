@@ -11,7 +11,7 @@ namespace actionpool::engine {
 
 namespace {
 
-constexpr std::size_t kNoSlot = std::numeric_limits<std::size_t>::max();
+constexpr std::uint32_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
 
 proto::Error make_error(std::string message, std::string source,
                         proto::Severity severity = proto::Severity::Fatal) {
@@ -615,12 +615,12 @@ void ActionPool::select() {
     const bool running = h.id == running_id;
     if (!running && h.status != ActionStatus::Waiting) continue;
     if (h.task->paused) continue;
-    cand_.push_back(i);
+    cand_.push_back(static_cast<std::uint32_t>(i));
     // The running Action needs no more context switch once reserved.
     if (h.no_estimate || (running && exec_->stage != Stage::Reserving)) {
       est_slot_.push_back(kNoSlot);
     } else {
-      est_slot_.push_back(cand_targets_.size());
+      est_slot_.push_back(static_cast<std::uint32_t>(cand_targets_.size()));
       cand_targets_.push_back(h.target);
     }
   }
@@ -646,7 +646,8 @@ void ActionPool::select() {
   }
   terms_.resize(cand_.size());
   const bool exploratory = config_.policy == SelectionPolicy::Exploratory;
-  std::size_t best = kNoSlot;
+  constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
+  std::size_t best = kNoBest;
   for (std::size_t k = 0; k < cand_.size(); ++k) {
     Hot& a = hot_[cand_[k]];
     CandidateTerms& T = terms_[k];
@@ -680,7 +681,7 @@ void ActionPool::select() {
     a.terms_selection = selection_count_;
     a.terms_index = static_cast<std::uint32_t>(k);
     if (!T.reachable) continue;
-    if (best == kNoSlot) {
+    if (best == kNoBest) {
       best = k;
       continue;
     }
@@ -692,7 +693,7 @@ void ActionPool::select() {
       if (a.added_at < b.added_at || (a.added_at == b.added_at && a.id < b.id)) best = k;
     }
   }
-  if (best == kNoSlot) return;  // nothing reachable
+  if (best == kNoBest) return;  // nothing reachable
   if (config_.policy == SelectionPolicy::Roulette) {
     double sum = 0;
     for (const auto& T : terms_)

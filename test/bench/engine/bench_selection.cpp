@@ -1,10 +1,12 @@
 // Selection benchmark (SPEC §9): N base Actions at distinct locations, a straight-line travel
 // estimate (KinematicResource, one estimate_batch per selection), full re-selection by eq. 5.1
 // over all of them. Prints `selection N=<n> median_us=<x> p99_us=<y>` per N.
+// Time is the selecting thread's CPU time (CLOCK_THREAD_CPUTIME_ID): the bar is "on one core", and
+// on a shared build box wall time would also count other processes' time slices.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <random>
+#include <time.h>
 #include <vector>
 
 #include "actionpool/engine/action_pool.hpp"
@@ -14,6 +16,12 @@
 using namespace actionpool;
 
 namespace {
+
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 class IdleRunner final : public engine::PlanRunner {  // selection never gets that far here
  public:
@@ -65,10 +73,9 @@ void run(int n, int iterations) {
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(iterations));
   for (int i = 0; i < iterations; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_us();
     pool.select_now();
-    const auto t1 = std::chrono::steady_clock::now();
-    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    us.push_back(thread_cpu_us() - t0);
   }
   std::sort(us.begin(), us.end());
   const double median = us[us.size() / 2];

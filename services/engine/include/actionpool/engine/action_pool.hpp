@@ -267,9 +267,9 @@ class ActionPool {
   std::vector<ErrorRecord> errors_;
   std::vector<std::pair<std::pair<Id, int>, proto::ElDef>> el_defs_;  // running ELs by (task, EL_ID)
   // selection buffers, reused: no per-Action allocation while selecting
-  std::vector<std::size_t> cand_;
+  std::vector<std::uint32_t> cand_;       // rows of hot_ that are candidates
   std::vector<const hal::Target*> cand_targets_;
-  std::vector<std::size_t> est_slot_;
+  std::vector<std::uint32_t> est_slot_;   // each candidate's slot in estimates_, or kNoSlot
   std::vector<hal::Estimate> estimates_;
   std::vector<CandidateTerms> terms_;
   std::shared_ptr<bool> alive_;
