@@ -5,8 +5,27 @@ namespace actionpool::engine {
 void PoolNetwork::attach(ActionPool& pool) { pools_[pool.name()] = &pool; }
 void PoolNetwork::detach(const std::string& pool) { pools_.erase(pool); }
 void PoolNetwork::set_down(const std::string& pool, bool down) {
-  if (down) down_.insert(pool);
-  else down_.erase(pool);
+  if (!down) {
+    down_.erase(pool);
+    return;
+  }
+  down_.insert(pool);
+  // What it was doing for other pools will never be reported: fail it there now.
+  for (auto it = outstanding_.begin(); it != outstanding_.end();) {
+    if (it->first.first != pool) {
+      ++it;
+      continue;
+    }
+    RemoteNotice n;
+    n.kind = RemoteNotice::Kind::Failed;
+    n.from_pool = pool;
+    n.to_pool = it->second.pool;
+    n.origin_action = it->second.action;
+    n.remote_action = it->first.second;
+    n.error = proto::Error{"pool '" + pool + "' went down", proto::Severity::Fatal, "pool " + pool};
+    it = outstanding_.erase(it);
+    notify(n);
+  }
 }
 bool PoolNetwork::is_up(const std::string& pool) const { return pools_.count(pool) && !down_.count(pool); }
 ActionPool* PoolNetwork::pool(const std::string& name) const {
@@ -42,11 +61,14 @@ void PoolNetwork::send(const RemoteRequest& request, std::function<void(Result<I
                        ? target->accept_remote(request)
                        : Result<Id>(proto::Error{"pool '" + request.to_pool + "' is down", proto::Severity::Fatal,
                                                  "pool " + request.from_pool});
+    if (ok(r) && request.kind != proto::RemoteKind::Unmonitored)
+      outstanding_[{request.to_pool, value(r)}] = Origin{request.from_pool, request.origin_action};
     if (origin) origin->loop().post([accepted, r] { accepted(r); });
   });
 }
 
 void PoolNetwork::remove(const std::string& name, Id remote_action) {
+  outstanding_.erase({name, remote_action});
   ActionPool* p = pool(name);
   if (!p || !is_up(name)) return;
   p->loop().post([this, name, remote_action] {
@@ -55,6 +77,9 @@ void PoolNetwork::remove(const std::string& name, Id remote_action) {
 }
 
 void PoolNetwork::notify(const RemoteNotice& notice) {
+  if (notice.kind == RemoteNotice::Kind::Completed || notice.kind == RemoteNotice::Kind::Failed ||
+      notice.kind == RemoteNotice::Kind::Removed)
+    outstanding_.erase({notice.from_pool, notice.remote_action});
   ActionPool* p = pool(notice.to_pool);
   if (!p || !is_up(notice.to_pool)) return;
   p->loop().post([this, notice] {

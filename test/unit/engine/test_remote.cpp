@@ -182,3 +182,16 @@ TEST_CASE("remote Action failing in the remote pool fails the original") {
   CHECK(p.base->task(task)->status == TaskStatus::Failed);
   CHECK(p.base->task(task)->error->message == "scripted fatal error");
 }
+
+TEST_CASE("a remote pool that goes down while running a monitored Action fails it at the origin") {
+  TwoPools p(0);
+  auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 50.0), 0, proto::RemoteKind::Monitored),
+                                wall_entry(1), entry(make_action("drive", {0, 0}, 1.0), 2)});
+  const auto task = engine::value(p.base->add_task(t));
+  p.loop.run_until(5.0);
+  REQUIRE(p.base->task(task)->status == TaskStatus::Active);
+  p.net.set_down("ptu", true);
+  p.loop.run_until(5.0);
+  CHECK(p.base->task(task)->status == TaskStatus::Failed);
+  CHECK(p.base->task(task)->error->message.find("went down") != std::string::npos);
+}

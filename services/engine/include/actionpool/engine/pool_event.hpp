@@ -57,6 +57,7 @@ struct PoolEvent {
   const CandidateTerms* chosen = nullptr;
 };
 
+// Called synchronously on the pool's loop; must not call back into the pool (post instead).
 class PoolObserver {
  public:
   virtual ~PoolObserver() = default;

@@ -2,10 +2,12 @@
 // The Action pools of one robot connected in one process (tests and the embedded demo): a
 // RemotePort that delivers requests and notices on the receiving pool's loop, and the robot-wide
 // pause (all pools). A pool marked down answers every send with an error, as a timed-out ZeroMQ
-// peer would — the sending Action fails, nothing hangs.
+// peer would — the sending Action fails, nothing hangs; monitored and mutual Actions it had
+// accepted are reported failed to their origins when it goes down.
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "actionpool/engine/action_pool.hpp"
 #include "actionpool/engine/remote_port.hpp"
@@ -28,8 +30,14 @@ class PoolNetwork final : public RemotePort {
   void notify(const RemoteNotice& notice) override;
 
  private:
+  struct Origin {
+    std::string pool;
+    Id action = 0;
+  };
   std::map<std::string, ActionPool*> pools_;
   std::set<std::string> down_;
+  // Accepted monitored/mutual Actions still outstanding: (executing pool, its Action id) → origin.
+  std::map<std::pair<std::string, Id>, Origin> outstanding_;
 };
 
 }  // namespace actionpool::engine
