@@ -58,12 +58,16 @@ case "$cmd" in
         || die "initdb failed, see $dir/initdb.log"
     fi
     rm -f "$data/postmaster.pid"
+    # Clients connect over TCP (see url); the Unix socket is a convenience for psql. Its path is
+    # limited to 107 bytes, so a deep DIR gets none rather than a server that cannot start.
+    sockets="-k $dir"
+    if [ $(( ${#dir} + 20 )) -gt 107 ]; then sockets="-c unix_socket_directories=''"; fi
     started=0
     for attempt in $(seq 1 20); do
       port=$(( 20000 + (RANDOM * 32768 + RANDOM + $$) % 40000 ))
       port_free "$port" || continue
       if as_pg "$pgbin/pg_ctl" -D "$data" -l "$log" -w -t 60 \
-          -o "-c listen_addresses=127.0.0.1 -p $port -k $dir -c fsync=on -c max_connections=200" start >/dev/null 2>&1 9>&-; then
+          -o "-c listen_addresses=127.0.0.1 -p $port $sockets -c fsync=on -c max_connections=200" start >/dev/null 2>&1 9>&-; then
         echo "$port" >"$dir/port"; started=1; break
       fi
     done

@@ -14,8 +14,8 @@
 
 namespace actionpool::test {
 
-#ifndef ACTIONPOOL_TEST_PG_DIR
-#error "define ACTIONPOOL_TEST_PG_DIR (the test cluster's directory)"
+#ifndef ACTIONPOOL_SOURCE_DIR
+#error "define ACTIONPOOL_SOURCE_DIR (the checkout, for db/cluster.sh)"
 #endif
 
 // Runs a shell command; its stdout, or throws with its output when it fails.
@@ -30,16 +30,49 @@ inline std::string run_command(const std::string& cmd) {
   return out;
 }
 
-// The cluster's URL without a database name, e.g. postgresql://postgres@127.0.0.1:5432/
-inline std::string cluster_base_url(const std::string& dir = ACTIONPOOL_TEST_PG_DIR) {
-  static const std::string base = [&] {
-    std::string out = run_command("bash '" ACTIONPOOL_SOURCE_DIR "/db/cluster.sh' start '" + dir + "'");
-    auto start = out.rfind("postgresql://");
-    if (start == std::string::npos) throw std::runtime_error("db/cluster.sh printed no URL: " + out);
-    std::string url = out.substr(start);
-    while (!url.empty() && (url.back() == '\n' || url.back() == '\r')) url.pop_back();
-    return url.substr(0, url.rfind('/') + 1);
-  }();
+// Starts (or finds running) the cluster in dir; its URL without a database name, e.g.
+// postgresql://postgres@127.0.0.1:5432/
+inline std::string start_cluster(const std::string& dir) {
+  std::string out = run_command("bash '" ACTIONPOOL_SOURCE_DIR "/db/cluster.sh' start '" + dir + "'");
+  auto start = out.rfind("postgresql://");
+  if (start == std::string::npos) throw std::runtime_error("db/cluster.sh printed no URL: " + out);
+  std::string url = out.substr(start);
+  while (!url.empty() && (url.back() == '\n' || url.back() == '\r')) url.pop_back();
+  return url.substr(0, url.rfind('/') + 1);
+}
+
+inline void stop_cluster(const std::string& dir) {
+  run_command("bash '" ACTIONPOOL_SOURCE_DIR "/db/cluster.sh' stop '" + dir + "'");
+}
+
+// A cluster of its own in a fresh temporary directory, stopped and removed at the end (benchmarks).
+class PrivateCluster {
+ public:
+  PrivateCluster() {
+    char tmpl[] = "/tmp/actionpool-pg-XXXXXX";
+    if (!::mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+    dir_ = tmpl;
+    base_ = start_cluster(dir_);
+  }
+  ~PrivateCluster() {
+    try {
+      stop_cluster(dir_);
+      run_command("rm -rf '" + dir_ + "'");
+    } catch (...) {
+    }
+  }
+  PrivateCluster(const PrivateCluster&) = delete;
+  PrivateCluster& operator=(const PrivateCluster&) = delete;
+  std::string url(const std::string& database = "actionpool") const { return base_ + database; }
+
+ private:
+  std::string dir_, base_;
+};
+
+#ifdef ACTIONPOOL_TEST_PG_DIR
+// The shared test cluster (CTest fixture worldmodel_pg, or started by the first test).
+inline std::string cluster_base_url() {
+  static const std::string base = start_cluster(ACTIONPOOL_TEST_PG_DIR);
   return base;
 }
 
@@ -95,5 +128,6 @@ class PgTestDatabase {
   }
   std::string name_, url_;
 };
+#endif  // ACTIONPOOL_TEST_PG_DIR
 
 }  // namespace actionpool::test

@@ -70,7 +70,7 @@ class WriteTx {
   std::vector<Change> changes_;
 };
 
-std::map<Id, Object> load(pqxx::work& w, const std::vector<Id>& ids) {
+std::map<Id, Object> load(pqxx::transaction_base& w, const std::vector<Id>& ids) {
   std::map<Id, Object> out;
   if (ids.empty()) return out;
   for (const auto& row : w.exec_prepared("wm_load", id_array(ids))) {
@@ -80,7 +80,7 @@ std::map<Id, Object> load(pqxx::work& w, const std::vector<Id>& ids) {
   return out;
 }
 
-std::optional<Object> load_one(pqxx::work& w, Id id) {
+std::optional<Object> load_one(pqxx::transaction_base& w, Id id) {
   auto m = load(w, {id});
   if (m.empty()) return std::nullopt;
   return std::move(m.begin()->second);
@@ -275,7 +275,7 @@ Result<std::vector<Object>> WorldModel::create_all(std::span<const Object> batch
 
 Result<Object> WorldModel::get(Id id) {
   return guard("reading an object", [&]() -> Result<Object> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     auto o = load_one(w, id);
     if (!o) return not_found(id);
     return *o;
@@ -368,7 +368,7 @@ std::vector<Object> parse_all(const pqxx::result& r) {
 
 Result<std::vector<Object>> WorldModel::by_name(std::string_view name) {
   return guard("finding objects by name", [&]() -> Result<std::vector<Object>> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.name = $1 ORDER BY o.id",
                                    std::string(name)));
   });
@@ -376,7 +376,7 @@ Result<std::vector<Object>> WorldModel::by_name(std::string_view name) {
 
 Result<std::vector<Object>> WorldModel::by_class(std::string_view cls) {
   return guard("finding objects by class", [&]() -> Result<std::vector<Object>> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.class = $1 ORDER BY o.id",
                                    std::string(cls)));
   });
@@ -396,14 +396,14 @@ Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std
     return invalid("near: the point is not finite");
   if (!std::isfinite(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
   return guard("finding objects near a point", [&]() -> Result<std::vector<Object>> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls)));
   });
 }
 
 Result<std::int64_t> WorldModel::count() {
   return guard("counting objects", [&]() -> Result<std::int64_t> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     return w.exec1("SELECT count(*) FROM objects")[0].as<std::int64_t>();
   });
 }
@@ -442,7 +442,7 @@ Status WorldModel::clear_picture(Id id, PictureSide side) {
 
 Result<Picture> WorldModel::picture(Id id, PictureSide side) {
   return guard("reading a picture", [&]() -> Result<Picture> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     auto r = w.exec_params(std::string("SELECT ") + picture_column(side) + " FROM objects WHERE id = $1", id);
     if (r.empty()) return not_found(id);
     if (r[0][0].is_null())
@@ -614,7 +614,7 @@ Result<Object> WorldModel::observe(const Observation& observation) {
 
 Result<std::int64_t> WorldModel::sequence() {
   return guard("reading the change sequence", [&]() -> Result<std::int64_t> {
-    pqxx::work w(*impl_->conn);
+    pqxx::nontransaction w(*impl_->conn);
     return w.exec1("SELECT seq FROM wm_state")[0].as<std::int64_t>();
   });
 }
