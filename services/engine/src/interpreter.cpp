@@ -141,6 +141,7 @@ class Execution final : public std::enable_shared_from_this<Execution> {
   bool announced_ = false;  // the observer has been told about the current node
   bool in_call_ = false;    // inside a uTask hook
   bool woken_ = false;      // wake() was called from inside the current hook
+  int busy_steps_ = 0;      // consecutive steps of the current uTask that asked for "next turn"
   std::optional<hal::EventLoop::TimerId> continuation_;
   std::optional<hal::EventLoop::TimerId> utask_timer_;
   std::optional<PlanResult> pending_;
@@ -267,7 +268,16 @@ class Execution final : public std::enable_shared_from_this<Execution> {
           return false;
         }
         if (state_ != State::Running) return false;
-        arm_utask_timer(woken ? loop_.now() : step.wake_at);
+        if (woken || step.wake_at > loop_.now()) {
+          busy_steps_ = 0;
+          arm_utask_timer(woken ? loop_.now() : step.wake_at);
+        } else if (++busy_steps_ < max_transitions_) {
+          arm_utask_timer(loop_.now());  // "next turn"
+        } else {
+          // A uTask polling without letting time pass would freeze a VirtualLoop's clock.
+          busy_steps_ = 0;
+          arm_utask_timer(loop_.now() + yield_delay_);
+        }
         return false;
       case hal::Step::Kind::Failed: {
         std::string source = path();
@@ -461,6 +471,7 @@ class Execution final : public std::enable_shared_from_this<Execution> {
     auto ctx = std::make_unique<hal::UTaskContext>(
         hal::UTaskContext{loop_, robot_, std::move(inputs), {}, std::move(wake), node.category});
     utask_ = ActiveUTask{std::move(task), std::move(ctx), serial, false};
+    busy_steps_ = 0;
     hal::Step step;
     if (guarded([&] { step = utask_->task->start(*utask_->ctx); })) return;
     handle_step(std::move(step));  // pump() continues the walk if it moved on

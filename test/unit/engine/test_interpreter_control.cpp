@@ -349,3 +349,30 @@ TEST_CASE("a stale wake() of a finished uTask does not step the next one") {
   stale();  // after the run is gone: nothing happens, nothing crashes
   CHECK(f.loop.run_until_idle());
 }
+
+TEST_CASE("a uTask that polls 'next turn' forever does not freeze virtual time") {
+  engine::InterpreterOptions options;
+  options.max_transitions_per_turn = 50;
+  Fixture f(options);
+  struct Poller final : hal::UTask {
+    int* steps;
+    hal::Step start(hal::UTaskContext& ctx) override { return hal::Step::running(ctx.loop.now()); }
+    hal::Step step(hal::UTaskContext& ctx) override {
+      ++*steps;
+      return hal::Step::running(ctx.loop.now());
+    }
+  };
+  int steps = 0;
+  f.utasks.add({"Poller", "", "test", {}, {}}, [&steps] {
+    auto p = std::make_unique<Poller>();
+    p->steps = &steps;
+    return p;
+  });
+  f.start(single(N(0, "PS_uTaskPoller")));
+  f.loop.run_until(0.1);  // returns
+  // 50 steps per millisecond of robot time, each "next turn" step a separate loop event.
+  CHECK(steps >= 50 * 99);
+  CHECK(steps <= 50 * 101);
+  f.run->abort();
+  CHECK(f.loop.run_until_idle());
+}

@@ -35,6 +35,7 @@ struct InterpreterOptions {
   int max_transitions_per_turn = 256;
   // ... and continues `yield_delay` seconds of robot time later. Non-zero so that robot time moves
   // on under a VirtualLoop too (a runaway loop then costs time instead of freezing the clock).
+  // The same holds for a uTask that keeps asking to be stepped "next turn" (wake_at <= now).
   double yield_delay = 1e-3;
   // Deepest allowed nesting of workTasks (a guard against absurd, not recursive, trees; recursion
   // is refused on its own).
