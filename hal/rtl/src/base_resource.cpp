@@ -49,16 +49,91 @@ class BaseReservation final : public hal::Reservation {
   std::weak_ptr<BaseResource::Run> run_;
 };
 
-std::size_t BaseResource::KeyHash::operator()(const Key& k) const {
-  std::uint64_t a, b;
-  std::memcpy(&a, &k.x, 8);
-  std::memcpy(&b, &k.y, 8);
-  return static_cast<std::size_t>(a * 0x9E3779B97F4A7C15ULL ^ (b + 0x632BE59BD9B4E019ULL + (a << 6) + (a >> 2)));
-}
+class BaseResource::GoalCache {
+ public:
+  // The visible nodes of the goal that was at position i of the previous batch, if it is the same
+  // goal: selections pass the same Actions in the same order, so this is a sequential scan.
+  std::pair<const NodeLink*, std::size_t> get(std::size_t i, Vec2 g, const Planner& planner) {
+    std::uint64_t kx, ky;
+    std::memcpy(&kx, &g.x, 8);
+    std::memcpy(&ky, &g.y, 8);
+    if (i < pos_.size() && pos_[i].kx == kx && pos_[i].ky == ky) return {links_.data() + pos_[i].off, pos_[i].count};
+    const std::size_t gen = generation_;
+    auto r = get(g, planner);
+    if (gen != generation_) pos_.clear();  // the table started over: positions point nowhere
+    if (pos_.size() <= i) pos_.resize(i + 1);
+    pos_[i] = {kx, ky, static_cast<std::uint32_t>(r.first - links_.data()), static_cast<std::uint32_t>(r.second)};
+    return r;
+  }
+
+  // The goal's visible nodes, computed with `planner` on a miss.
+  std::pair<const NodeLink*, std::size_t> get(Vec2 g, const Planner& planner) {
+    if (slots_.empty() || 2 * (used_ + 1) > slots_.size()) grow();
+    std::uint64_t kx, ky;
+    std::memcpy(&kx, &g.x, 8);
+    std::memcpy(&ky, &g.y, 8);
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = hash(kx, ky) & mask;
+    while (slots_[i].used) {
+      if (slots_[i].kx == kx && slots_[i].ky == ky) return {links_.data() + slots_[i].off, slots_[i].count};
+      i = (i + 1) & mask;
+    }
+    const GoalNodes nodes = planner.visible_nodes(g);
+    slots_[i] = {kx, ky, static_cast<std::uint32_t>(links_.size()), static_cast<std::uint32_t>(nodes.size()), true};
+    links_.insert(links_.end(), nodes.begin(), nodes.end());
+    ++used_;
+    return {links_.data() + slots_[i].off, slots_[i].count};
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t kx = 0, ky = 0;
+    std::uint32_t off = 0, count = 0;
+    bool used = false;
+  };
+  struct Pos {
+    std::uint64_t kx = 0, ky = 0;
+    std::uint32_t off = 0, count = 0;
+  };
+  std::vector<Pos> pos_;
+  std::size_t generation_ = 0;
+  static constexpr std::size_t kMaxEntries = 1u << 20;  // then start over: it refills on demand
+  std::vector<Slot> slots_;
+  std::vector<NodeLink> links_;
+  std::size_t used_ = 0;
+
+  static std::size_t hash(std::uint64_t a, std::uint64_t b) {
+    std::uint64_t h = a * 0x9E3779B97F4A7C15ULL ^ (b + 0x632BE59BD9B4E019ULL + (a << 6) + (a >> 2));
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+  void grow() {
+    if (used_ >= kMaxEntries) {
+      slots_.assign(slots_.size(), Slot{});
+      links_.clear();
+      used_ = 0;
+      ++generation_;
+      return;
+    }
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : old.size() * 2, Slot{});
+    const std::size_t mask = slots_.size() - 1;
+    for (const Slot& o : old) {
+      if (!o.used) continue;
+      std::size_t i = hash(o.kx, o.ky) & mask;
+      while (slots_[i].used) i = (i + 1) & mask;
+      slots_[i] = o;
+    }
+  }
+};
 
 BaseResource::BaseResource(hal::EventLoop& loop, MotionDriver& driver, std::shared_ptr<const Planner> planner,
                            BaseParams params, const hal::ObjectLocator* locator)
-    : loop_(loop), driver_(driver), planner_(std::move(planner)), params_(params), locator_(locator) {}
+    : loop_(loop),
+      driver_(driver),
+      planner_(std::move(planner)),
+      params_(params),
+      locator_(locator),
+      goal_cache_(std::make_unique<GoalCache>()) {}
 
 BaseResource::~BaseResource() {
   if (run_) {
@@ -88,9 +163,8 @@ std::optional<Vec2> BaseResource::resolve(const hal::Target& t, double* theta, b
   return Vec2{t.location[0], t.location[1]};
 }
 
-hal::Estimate BaseResource::to_estimate(const PathCost& c, double theta0, bool has_theta, double theta) const {
+hal::Estimate BaseResource::to_estimate(const PathCost& c, bool holo, double theta0, bool has_theta, double theta) const {
   hal::Estimate e;
-  const bool holo = driver_.limits().holonomic;
   double turn = 0;
   if (holo) {  // turns while it drives: the slower of the two
     turn = has_theta ? std::abs(wrap_angle(theta - theta0)) : 0.0;
@@ -104,19 +178,12 @@ hal::Estimate BaseResource::to_estimate(const PathCost& c, double theta0, bool h
   return e;
 }
 
-const GoalNodes& BaseResource::goal_nodes(Vec2 goal) const {
-  const Key k{goal.x, goal.y};
-  auto it = goal_cache_.find(k);
-  if (it != goal_cache_.end()) return it->second;
-  if (goal_cache_.size() > 200000) goal_cache_.clear();  // bound memory; it refills on demand
-  return goal_cache_.emplace(k, planner_->visible_nodes(goal)).first->second;
-}
-
 void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<const hal::Target* const> targets,
                                   std::span<hal::Estimate> out) const {
   const Vec2 start{from.pose.size() > 0 ? from.pose[0] : 0.0, from.pose.size() > 1 ? from.pose[1] : 0.0};
   const double theta0 = from.pose.size() > 2 ? from.pose[2] : 0.0;
   std::optional<Planner::Search> search;  // one Dijkstra per selection, only if some line is blocked
+  const bool holo = driver_.limits().holonomic;
   std::lock_guard lock(cache_mu_);
   const std::size_t n = std::min(targets.size(), out.size());
   for (std::size_t i = 0; i < n; ++i) {
@@ -142,13 +209,14 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
       c = d;
     } else {
       if (!search) search = planner_->search_from(start);
-      c = planner_->cost(*search, *goal, goal_nodes(*goal));
+      auto [links, count] = goal_cache_->get(i, *goal, *planner_);
+      c = planner_->cost(*search, *goal, std::span<const NodeLink>(links, count), /*check_direct=*/false);
     }
     if (!c) {
       out[i] = {0, 0, false};
       continue;
     }
-    out[i] = to_estimate(*c, theta0, has_theta, theta);
+    out[i] = to_estimate(*c, holo, theta0, has_theta, theta);
   }
 }
 

@@ -98,10 +98,28 @@ void LineMap::walk_cells(Vec2 a, Vec2 b, F&& visit) const {
   }
 }
 
+namespace {
+// Cheap exact rejection before the full segment distance: a wall whose two ends lie farther than
+// r on the same side of the query line, or both beyond one of its ends, cannot be within r.
+struct Query {
+  Vec2 a, d;
+  double len, inv, r;
+  Query(Vec2 a_, Vec2 b_, double r_) : a(a_), d(b_ - a_), len(d.norm()), inv(len > 0 ? 1 / len : 0), r(r_) {}
+  bool far(const Segment& w) const {
+    if (len == 0) return false;
+    const double s0 = d.cross(w.a - a) * inv, s1 = d.cross(w.b - a) * inv;
+    if ((s0 > r && s1 > r) || (s0 < -r && s1 < -r)) return true;
+    const double t0 = d.dot(w.a - a) * inv, t1 = d.dot(w.b - a) * inv;
+    return (t0 < -r && t1 < -r) || (t0 > len + r && t1 > len + r);
+  }
+};
+}  // namespace
+
 bool LineMap::free_line_brute(Vec2 a, Vec2 b, double radius) const {
   const double r2 = radius * radius;
+  const Query q(a, b, radius);
   for (const auto& w : walls_)
-    if (segment_distance_sq(a, b, w.a, w.b) < r2) return false;
+    if (!q.far(w) && segment_distance_sq(a, b, w.a, w.b) < r2) return false;
   return true;
 }
 
@@ -111,11 +129,12 @@ bool LineMap::free_line(Vec2 a, Vec2 b, double radius) const {
       b.y < lo_.y || b.x > hi_.x || b.y > hi_.y)
     return free_line_brute(a, b, radius);
   const double r2 = radius * radius;
+  const Query q(a, b, radius);
   bool blocked = false;
   walk_cells(a, b, [&](int c) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::uint32_t w = cell_walls_[k];  // a wall seen in an earlier cell is re-tested: cheap
-      if (segment_distance_sq(a, b, walls_[w].a, walls_[w].b) < r2) {
+      if (!q.far(walls_[w]) && segment_distance_sq(a, b, walls_[w].a, walls_[w].b) < r2) {
         blocked = true;
         return true;
       }

@@ -47,7 +47,7 @@ GoalNodes Planner::visible_nodes(Vec2 p) const {
   GoalNodes out;
   for (std::size_t i = 0; i < roadmap_.nodes.size(); ++i) {
     const Vec2 q = roadmap_.nodes[i].p;
-    if (map_.free_line(p, q, radius_)) out.push_back({static_cast<int>(i), distance(p, q)});
+    if (map_.free_line(p, q, radius_)) out.push_back({static_cast<int>(i), distance(p, q), heading_of(q, p)});
   }
   return out;
 }
@@ -55,12 +55,12 @@ GoalNodes Planner::visible_nodes(Vec2 p) const {
 Planner::Search Planner::search_from(Vec2 start) const {
   const std::size_t n = roadmap_.nodes.size();
   Search s{start, std::vector<double>(n, kInf), std::vector<int>(n, -1), std::vector<double>(n, 0.0),
-           std::vector<double>(n, 0.0)};
+           std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   for (const NodeLink& l : visible_nodes(start)) {
     s.dist[l.node] = l.distance;
-    s.heading[l.node] = heading_of(start, roadmap_.nodes[l.node].p);
+    s.heading[l.node] = s.first[l.node] = l.heading + (l.heading > 0 ? -M_PI : M_PI);  // start -> node
     open.push({l.distance, l.node});
   }
   std::vector<char> done(n, 0);
@@ -77,6 +77,7 @@ Planner::Search Planner::search_from(Vec2 start) const {
         s.prev[v] = u;
         s.heading[v] = heading_of(pu, roadmap_.nodes[v].p);
         s.turn[v] = s.turn[u] + std::abs(wrap_angle(s.heading[v] - s.heading[u]));
+        s.first[v] = s.first[u];
         open.push({s.dist[v], v});
       }
     }
@@ -98,29 +99,32 @@ int Planner::best_goal_node(const Search& s, const GoalNodes& goal_nodes, double
   return best;
 }
 
-std::optional<PathCost> Planner::cost(const Search& s, Vec2 goal, const GoalNodes& goal_nodes) const {
+std::optional<PathCost> Planner::cost(const Search& s, Vec2 goal, std::span<const NodeLink> goal_nodes, bool check_direct) const {
   PathCost c;
-  if (distance(s.start, goal) < 1e-9) {
+  if (check_direct && distance(s.start, goal) < 1e-9) {
     c.direct = c.degenerate = true;
     return c;
   }
-  if (map_.free_line(s.start, goal, radius_)) {  // Algorithm 2, step 1
+  if (check_direct && map_.free_line(s.start, goal, radius_)) {  // Algorithm 2, step 1
     c.direct = true;
     c.length = distance(s.start, goal);
     c.first_heading = c.last_heading = heading_of(s.start, goal);
     return c;
   }
-  double total = 0;
-  const int g = best_goal_node(s, goal_nodes, &total);
-  if (g < 0) return std::nullopt;
+  // Best goal node: argmin dist[n] + |n - goal| (the goal's visible nodes are cached by callers).
+  const NodeLink* best = nullptr;
+  double total = kInf;
+  for (const NodeLink& l : goal_nodes) {
+    const double d = s.dist[l.node] + l.distance;
+    if (d < total) total = d, best = &l;
+  }
+  if (!best) return std::nullopt;
+  const int g = best->node;
   c.length = total;
-  const Vec2 pg = roadmap_.nodes[g].p;
-  const bool at_node = distance(pg, goal) < 1e-9;
-  c.last_heading = at_node ? s.heading[g] : heading_of(pg, goal);
+  const bool at_node = best->distance < 1e-9;
+  c.last_heading = at_node ? s.heading[g] : best->heading;
   c.interior_turn = s.turn[g] + (at_node ? 0.0 : std::abs(wrap_angle(c.last_heading - s.heading[g])));
-  int first = g;
-  while (s.prev[first] >= 0) first = s.prev[first];
-  c.first_heading = s.heading[first];
+  c.first_heading = s.first[g];
   return c;
 }
 

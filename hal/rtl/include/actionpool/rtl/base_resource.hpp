@@ -6,7 +6,6 @@
 // roadmap nodes, so thousands of estimates cost about a millisecond (SPEC §9).
 #include <memory>
 #include <mutex>
-#include <unordered_map>
 
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/resource.hpp"
@@ -73,20 +72,14 @@ class BaseResource final : public hal::Resource {
   const hal::ObjectLocator* locator_;
   std::shared_ptr<Run> run_;
 
-  // Per-target cache of visible roadmap nodes (targets rarely move). Keyed by the goal's bits.
-  struct Key {
-    double x, y;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const;
-  };
+  // Per-target cache of visible roadmap nodes (targets rarely move), keyed by the goal's exact
+  // coordinates: a flat open-addressing table, one probe per target in the common case.
+  class GoalCache;
   mutable std::mutex cache_mu_;
-  mutable std::unordered_map<Key, GoalNodes, KeyHash> goal_cache_;
+  std::unique_ptr<GoalCache> goal_cache_;
 
-  const GoalNodes& goal_nodes(Vec2 goal) const;  // cache_mu_ held
   std::optional<Vec2> resolve(const hal::Target& t, double* theta, bool* has_theta) const;
-  hal::Estimate to_estimate(const PathCost& c, double theta0, bool has_theta, double theta) const;
+  hal::Estimate to_estimate(const PathCost& c, bool holonomic, double theta0, bool has_theta, double theta) const;
   void tick(const std::shared_ptr<Run>& run);
   void finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error);
   friend class BaseReservation;

@@ -25,7 +25,7 @@ class LineMap {
   LineMap() = default;
   // grid_radius: the largest robot radius queries will use with the grid; larger radii fall
   // back to testing every wall (still correct).
-  explicit LineMap(std::vector<Segment> walls, double grid_radius = 0.5, double cell = 1.0);
+  explicit LineMap(std::vector<Segment> walls, double grid_radius = 0.5, double cell = 0.7);
 
   const std::vector<Segment>& walls() const { return walls_; }
   bool empty() const { return walls_.empty(); }

@@ -27,6 +27,7 @@ struct Path {
 struct NodeLink {
   int node = 0;
   double distance = 0;
+  double heading = 0;  // of the line from the node to the point
 };
 using GoalNodes = std::vector<NodeLink>;
 
@@ -59,11 +60,13 @@ class Planner {
     std::vector<int> prev;         // previous node, -1 for a node entered from the start
     std::vector<double> turn;      // sum of turns at inner points before arriving at the node
     std::vector<double> heading;   // heading of the leg arriving at the node
+    std::vector<double> first;     // heading of the path's first leg (start -> first node)
   };
   Search search_from(Vec2 start) const;
 
-  // Cost / path from the search's start to goal; nullopt if there is no path.
-  std::optional<PathCost> cost(const Search& s, Vec2 goal, const GoalNodes& goal_nodes) const;
+  // Cost / path from the search's start to goal; nullopt if there is no path. check_direct = false
+  // when the caller already knows the direct line is blocked.
+  std::optional<PathCost> cost(const Search& s, Vec2 goal, std::span<const NodeLink> goal_nodes, bool check_direct = true) const;
   std::optional<Path> path(const Search& s, Vec2 goal, const GoalNodes& goal_nodes) const;
 
   // Algorithm 2 in one call.
