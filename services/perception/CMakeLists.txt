@@ -12,7 +12,10 @@ target_include_directories(actionpool_perception SYSTEM PRIVATE ${OpenCV_INCLUDE
 
 # The adapter onto the world-model library, only where that library is built.
 if(TARGET actionpool::worldmodel AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/worldmodel_sink.cpp)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
   actionpool_library(perception_worldmodel
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/worldmodel_sink.cpp
-    PUBLIC_DEPS actionpool::perception actionpool::worldmodel)
+    PUBLIC_DEPS actionpool::perception actionpool::worldmodel
+    PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
+  target_include_directories(actionpool_perception_worldmodel SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

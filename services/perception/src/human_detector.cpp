@@ -52,6 +52,7 @@ ObjectObservation LaserHumanDetector::observation(const HumanTrack& tr, double s
   o.set_cov(0, 0, P(0, 0));
   o.set_cov(1, 1, P(1, 1));
   o.set_cov(0, 1, P(0, 1));
+  o.set_cov(2, 2, 0.1 * 0.1);  // the centre's height is assumed (human_height / 2), not measured
   o.vx = tr.filter.velocity().x();
   o.vy = tr.filter.velocity().y();
   o.has_velocity = true;
@@ -59,6 +60,10 @@ ObjectObservation LaserHumanDetector::observation(const HumanTrack& tr, double s
   o.evidence = (tr.updated_now && !ended) ? Evidence::Detected : Evidence::Missed;
   o.existence = tr.existence;
   o.track_ended = ended;
+  o.filtered = true;
+  // Confirmed tracks have moved: a detection is as likely from clutter as a moving pair is.
+  o.p_detect = core_.params().tracker.p_detect;
+  o.p_false_alarm = core_.params().tracker.p_clutter_moving;
   return o;
 }
 

@@ -38,6 +38,7 @@ std::optional<proto::Error> PoseForwarder::on_step(double) {
   obs.has_velocity = true;
   obs.evidence = Evidence::Detected;
   obs.existence = 1.0;
+  obs.filtered = true;
 
   auto res = sink_.observe(obs);
   if (auto* e = std::get_if<proto::Error>(&res)) return *e;

@@ -39,7 +39,13 @@ struct ObjectObservation {
   bool has_velocity = false;
   Evidence evidence = Evidence::Detected;
   double existence = 1.0;                // posterior P(object exists) after this evidence
+  // The agent's detection model, for sinks that fuse existence themselves (the world model).
+  double p_detect = 0.9, p_false_alarm = 0.1;
   bool track_ended = false;              // the agent dropped the track: last word on it
+  // The agent's own filter already fused all its evidence (localisation, the human tracker's
+  // Kalman filter): the sink replaces the stored state with it rather than fusing it again
+  // (fusing a filter's output as independent measurements would count evidence twice).
+  bool filtered = false;
 
   double var(int i) const { return covariance[static_cast<std::size_t>(i * 4 + i)]; }
   double cov(int i, int j) const { return covariance[static_cast<std::size_t>(i * 4 + j)]; }
