@@ -39,7 +39,7 @@ auto guard(std::string_view doing, F&& f) -> decltype(f()) {
 // changes, which get their sequence numbers and the notification at commit.
 class WriteTx {
  public:
-  WriteTx(pqxx::connection& c, bool durable) : w(c) {
+  WriteTx(pqxx::connection& c, bool durable, std::int64_t keep_changes) : w(c), keep_(keep_changes) {
     std::string s = durable ? "" : "SET LOCAL synchronous_commit = off; ";
     w.exec(s + "SELECT pg_advisory_xact_lock(" + std::to_string(kWriterLock) + ")");
   }
@@ -52,14 +52,19 @@ class WriteTx {
       std::int64_t ord = 0;
       for (const Change& c : changes_)
         rows.push_back({{"ord", ++ord}, {"object_id", c.object}, {"kind", to_string(c.kind)}, {"version", c.version}});
-      w.exec_params(
+      const auto n = static_cast<std::int64_t>(changes_.size());
+      auto r = w.exec_params1(
           "WITH s AS (UPDATE wm_state SET seq = seq + $2 RETURNING seq - $2 AS base),"
           " ins AS (INSERT INTO wm_changes (seq, object_id, kind, version)"
           "  SELECT s.base + r.ord, r.object_id, r.kind, r.version"
           "  FROM s, json_to_recordset($1::json) AS r(ord bigint, object_id bigint, kind text, version bigint)"
           "  RETURNING seq)"
-          " SELECT pg_notify('" + std::string(kChangeChannel) + "', max(seq)::text) FROM ins",
-          rows.dump(), static_cast<std::int64_t>(changes_.size()));
+          " SELECT max(seq), pg_notify('" + std::string(kChangeChannel) + "', max(seq)::text) FROM ins",
+          rows.dump(), n);
+      // Prune about every 1000 changes, not on every commit.
+      const std::int64_t last = r[0].as<std::int64_t>();
+      if (keep_ > 0 && last > keep_ && last / 1000 != (last - n) / 1000)
+        w.exec_params("DELETE FROM wm_changes WHERE seq <= $1", last - keep_);
     }
     w.commit();
   }
@@ -67,6 +72,7 @@ class WriteTx {
   pqxx::work w;
 
  private:
+  std::int64_t keep_;
   std::vector<Change> changes_;
 };
 
@@ -230,7 +236,7 @@ Result<std::vector<Object>> WorldModel::create_all(std::span<const Object> batch
       if (o.id != 0 && !explicit_ids.insert(o.id).second)
         return conflict(which(i) + "object id " + std::to_string(o.id) + " appears twice");
     }
-    WriteTx tx(*impl_->conn, true);
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
     std::vector<Id> wanted(explicit_ids.begin(), explicit_ids.end());
     for (const Object& o : objs) wanted.push_back(o.node);
     auto existing = load(tx.w, wanted);
@@ -286,7 +292,7 @@ Result<Object> WorldModel::Impl::modify(Id id, std::string_view doing,
                                         const std::function<Status(Object&, pqxx::work&)>& change) {
   return guard(doing, [&]() -> Result<Object> {
     if (id == kWorldId) return conflict("the world (id 0) is the fixed root frame and cannot be changed");
-    WriteTx tx(*conn, true);
+    WriteTx tx(*conn, true, opt.keep_changes);
     auto cur = load_one(tx.w, id);
     if (!cur) return not_found(id);
     Object o = *cur;
@@ -338,7 +344,7 @@ Status WorldModel::remove(Id id, RemoveMode mode) {
   return guard("removing object " + std::to_string(id), [&]() -> Status {
     if (id == kWorldId || id == kRobotId)
       return conflict("object " + std::to_string(id) + " is reserved (0 = world, 1 = robot) and cannot be removed");
-    WriteTx tx(*impl_->conn, true);
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
     auto cur = load_one(tx.w, id);
     if (!cur) return not_found(id);
     auto below = descendants(tx.w, {id});
@@ -416,7 +422,7 @@ Status WorldModel::set_picture(Id id, PictureSide side, std::span<const std::uin
     return e;
   }
   return guard("storing a picture", [&]() -> Status {
-    WriteTx tx(*impl_->conn, true);
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
     auto r = tx.w.exec_params(std::string("UPDATE objects SET ") + picture_column(side) +
                                   " = $2, version = version + 1 WHERE id = $1 RETURNING version",
                               id, pqxx::binarystring(bytes.data(), bytes.size()));
@@ -429,7 +435,7 @@ Status WorldModel::set_picture(Id id, PictureSide side, std::span<const std::uin
 
 Status WorldModel::clear_picture(Id id, PictureSide side) {
   return guard("clearing a picture", [&]() -> Status {
-    WriteTx tx(*impl_->conn, true);
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
     auto r = tx.w.exec_params(std::string("UPDATE objects SET ") + picture_column(side) +
                                   " = NULL, version = version + 1 WHERE id = $1 RETURNING version",
                               id);
@@ -555,7 +561,7 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
     }
     if (valid.empty()) return result;
 
-    WriteTx tx(*impl_->conn, durable);
+    WriteTx tx(*impl_->conn, durable, impl_->opt.keep_changes);
     auto objs = load(tx.w, std::vector<Id>(targets.begin(), targets.end()));
     // World poses of the measurement frames and the parents they are turned into.
     std::set<Id> frame_ids;

@@ -82,3 +82,22 @@ TEST_CASE("the change feed wakes on NOTIFY and returns every change of another c
   }
   CHECK(feed.last_seq() == kWrites);
 }
+
+TEST_CASE("old change records are pruned automatically beyond keep_changes") {
+  actionpool::test::PgTestDatabase db("changes_keep");
+  wm::WorldModel::Options opt;
+  opt.keep_changes = 1500;
+  auto m = wm::WorldModel::open(db.url(), opt).value();
+  std::vector<wm::Object> many(2500);
+  for (auto& o : many) o.node = 0;
+  REQUIRE(m.create_all(many));
+  CHECK(m.sequence().value() == 2500);
+  CHECK(db.scalar("SELECT count(*) FROM wm_changes") == "1500");
+  auto behind = m.changes_since(999);
+  REQUIRE(!behind);
+  CHECK(behind.error().code == wm::ErrorCode::Conflict);
+  auto kept = m.changes_since(1000).value();
+  REQUIRE(kept.size() == 1500);
+  CHECK(kept.front().seq == 1001);
+  CHECK(kept.back().seq == 2500);
+}

@@ -43,6 +43,9 @@ class WorldModel {
     double process_noise = 0;     // [m²/s] growth of position variance before fusing, per second
     double existence_floor = 1e-3;
     bool migrate = true;          // apply db/migrations on open (idempotent)
+    // Change records kept for readers that fall behind; older ones are pruned as writes go on
+    // (a reader further behind gets Conflict and takes a snapshot). 0 keeps everything.
+    std::int64_t keep_changes = 200000;
   };
 
   // Connects (postgresql:// URL or key=value string) and brings the schema up to date.
