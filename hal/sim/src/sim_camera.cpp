@@ -111,7 +111,25 @@ std::vector<TexturedQuad> SimCamera::scene() const {
 hal::Image SimCamera::capture() {
   const CameraPose p = pose();
   const CameraIntrinsics k = intrinsics();
-  cv::Mat img = render_view(scene(), p, k);
+  // Leave out what cannot be seen (behind the camera, or wholly left / right / above / below the
+  // view), so the renderer only warps what is in the picture.
+  const hal::CameraModel cam = camera_model(p, k);
+  const double tx = std::tan(k.hfov / 2) * 1.05, ty = tx * k.height / k.width;
+  std::vector<TexturedQuad> visible;
+  for (auto& q : scene()) {
+    int behind = 0, left = 0, right = 0, up = 0, down = 0;
+    for (const auto& c : q.corners) {
+      const auto v = cam.to_camera({c.x(), c.y(), c.z()});
+      behind += v[2] <= 0.01;
+      left += v[0] < -tx * v[2];
+      right += v[0] > tx * v[2];
+      up += v[1] < -ty * v[2];
+      down += v[1] > ty * v[2];
+    }
+    if (behind == 4 || left == 4 || right == 4 || up == 4 || down == 4) continue;
+    visible.push_back(std::move(q));
+  }
+  cv::Mat img = render_view(visible, p, k);
   hal::Image out;
   out.stamp = sim_.time();
   out.width = img.cols;

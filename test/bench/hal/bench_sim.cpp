@@ -1,6 +1,9 @@
 // sim rtf=<x> ...: simulator real-time factor (simulated seconds per wall-clock second) in the
 // office with its two scripted humans, the laser at 10 Hz, the camera rendering at 5 Hz and the
 // base Resource driving a Goto loop between free locations, all on one thread (one core).
+#include <opencv2/core.hpp>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -55,15 +58,16 @@ Result run(const sim::World& world, double camera_hz, double sim_seconds) {
 }  // namespace
 
 int main() {
+  cv::setNumThreads(1);  // one core, as the figure says
   auto loaded = sim::load_world(std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/worlds/office.xml");
   if (!loaded) {
     std::fprintf(stderr, "%s", loaded.diagnostics.str().c_str());
     return 1;
   }
   const Result with = run(*loaded.value, 5.0, 120.0);
-  std::printf("sim rtf=%.1f camera_hz=5 sim_s=%.0f wall_s=%.2f frames=%d goals=%d humans=%zu\n", with.rtf, with.sim_s,
-              with.wall_s, with.frames, with.goals, loaded.value->humans.size());
   const Result without = run(*loaded.value, 0.0, 120.0);
+  std::printf("sim rtf=%.1f camera_hz=5 sim_s=%.0f wall_s=%.2f frames=%d frame_ms=%.1f goals=%d humans=%zu\n", with.rtf,
+              with.sim_s, with.wall_s, with.frames, 1000.0 * (with.wall_s - without.wall_s) / std::max(1, with.frames), with.goals, loaded.value->humans.size());
   std::printf("sim_nocamera rtf=%.1f sim_s=%.0f wall_s=%.2f goals=%d\n", without.rtf, without.sim_s, without.wall_s,
               without.goals);
   return 0;
