@@ -1,5 +1,7 @@
 // StitchImages: rectify stored shots onto a wall segment's plane and blend them into one texture
 // (thesis §7.2.2, Fig. 7.13). One image per step, so a long stitch can be paused and aborted.
+#include <algorithm>
+#include <cctype>
 #include <memory>
 #include <optional>
 
@@ -20,7 +22,16 @@ std::vector<std::string> expand_handles(const std::string& spec, const hal::Imag
   auto flush = [&] {
     if (cur.empty()) return;
     if (cur.back() == '*') {
-      for (auto& h : store.handles(std::string_view(cur).substr(0, cur.size() - 1))) out.push_back(h);
+      // In taking order: "w_2" before "w_10" (the handles' numbers, not their spelling).
+      auto hs = store.handles(std::string_view(cur).substr(0, cur.size() - 1));
+      auto key = [](const std::string& h) {
+        std::size_t i = h.size();
+        while (i > 0 && std::isdigit(static_cast<unsigned char>(h[i - 1]))) --i;
+        const std::string digits = h.substr(i);
+        return std::make_pair(h.substr(0, i), digits.empty() ? -1LL : std::stoll(digits.substr(0, 18)));
+      };
+      std::stable_sort(hs.begin(), hs.end(), [&](const std::string& a, const std::string& b) { return key(a) < key(b); });
+      for (auto& h : hs) out.push_back(h);
     } else {
       out.push_back(cur);
     }
@@ -43,6 +54,8 @@ class StitchImages final : public hal::UTask {
     const double ppm = p.number_or("pixelsPerMetre", 0);
     if (ppm < 0) p.invalid("pixelsPerMetre", "must be > 0");
     handle_ = p.text("handle").value_or("");
+    StitchParams sp;
+    sp.register_overlaps = p.integer("register").value_or(0) != 0;
     if (!p.ok()) return p.failure();
     hal::WorldAccess* world = ctx.robot.world();
     if (!world) return fatal("StitchImages", "robot has no world model");
@@ -67,9 +80,9 @@ class StitchImages final : public hal::UTask {
     double res = ppm;
     if (res <= 0)
       for (const auto& im : images_) res = std::max(res, wall_resolution(*plane, *im));
-    res = std::min(res, StitchParams{}.max_pixels_per_metre);
+    res = std::min(res, sp.max_pixels_per_metre);
     if (!(res > 0)) return Step::fail("StitchImages: none of the images sees the wall", proto::Severity::Recoverable);
-    stitcher_.emplace(*plane, res);
+    stitcher_.emplace(*plane, res, sp);
     return Step::running(ctx.loop.now());
   }
   Step step(hal::UTaskContext& ctx) override {
@@ -107,7 +120,9 @@ void register_stitch_images(hal::UTaskRegistry& registry) {
                 {{"wallID", ValueType::Integer, true, "world-model id of the wall segment (shape plane)"},
                  {"images", ValueType::String, true, "handles separated by commas or spaces; \"prefix*\" = all with that prefix"},
                  {"pixelsPerMetre", ValueType::Double, false, "texture resolution (default: the images' finest, at most 400)"},
-                 {"handle", ValueType::String, false, "store the texture under this handle (default texture<wallID>)"}},
+                 {"handle", ValueType::String, false, "store the texture under this handle (default texture<wallID>)"},
+                 {"register", ValueType::Integer, false,
+                  "0 = geometry only (default); 1 = also refine placements by phase correlation (experimental)"}},
                 {{"handle", ValueType::String, false, "handle of the stitched texture in the image store"},
                  {"coverage", ValueType::Double, false, "fraction of the wall covered by the images"},
                  {"imagesUsed", ValueType::Integer, false, "images that saw the wall"},

@@ -205,3 +205,25 @@ TEST_CASE("StitchImages works one image per step and can be aborted between imag
   s.loop.run_for(1.0);
   CHECK_FALSE(s.robot.images().get("t"));
 }
+
+TEST_CASE("optional overlap registration: exact poses need no correction, a displaced shot is pulled back") {
+  WallScene s;
+  const auto plan = std::get<utasks::WallShots>(utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry));
+  for (const auto& shot : plan.shots) s.take(shot);
+  std::vector<hal::Image> images;
+  for (int k = 1; k <= 12; ++k) images.push_back(*s.robot.images().get("wall12_" + std::to_string(k)));
+  utasks::StitchParams p;
+  p.register_overlaps = true;
+  p.pixels_per_metre = 160;
+  {
+    utasks::WallStitcher st(s.wall, 160, p);
+    for (const auto& im : images) st.add(im);
+    for (const auto& c : st.corrections()) CHECK(std::hypot(c[0], c[1]) < 1.5);
+  }
+  // The robot believed it stood 4 cm further left when it took shot 2 (same column as shot 1).
+  images[1].robot_pose.x += 0.04;
+  utasks::WallStitcher st(s.wall, 160, p);
+  for (const auto& im : images) st.add(im);
+  MESSAGE("correction for the displaced shot: " << st.corrections()[1][0] << " px (4 cm = 6.4 px)");
+  CHECK(std::abs(std::abs(st.corrections()[1][0]) - 6.4) < 1.0);
+}
