@@ -51,6 +51,7 @@ void HumanTracker::track_legs(double dt, const std::vector<LegCandidate>& cands)
     const auto& c = cands[static_cast<std::size_t>(j)];
     if (dt > 0) leg.velocity = 0.5 * leg.velocity + 0.5 * (c.centre - leg.position) / dt;
     leg.position = c.centre;
+    leg.moved = std::max(leg.moved, (leg.position - leg.birth_position).norm());
     leg.diameter = c.diameter;
     leg.last_seen = last_t_;
     leg.seen_now = true;
@@ -59,7 +60,8 @@ void HumanTracker::track_legs(double dt, const std::vector<LegCandidate>& cands)
   std::erase_if(legs_, [&](const LegTrack& l) { return !l.seen_now && last_t_ - l.last_seen > p_.leg_coast; });
   for (std::size_t j = 0; j < cands.size(); ++j) {
     if (used[j]) continue;
-    legs_.push_back(LegTrack{next_leg_id_++, cands[j].centre, Eigen::Vector2d::Zero(), last_t_, true, cands[j].diameter});
+    legs_.push_back(LegTrack{next_leg_id_++, cands[j].centre, Eigen::Vector2d::Zero(), last_t_, true, cands[j].diameter,
+                             cands[j].centre, 0.0});
   }
 }
 
@@ -139,9 +141,11 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& cands, cons
     tr.legs = {legs_[static_cast<std::size_t>(me.legs[0])].id,
                me.legs[1] >= 0 ? legs_[static_cast<std::size_t>(me.legs[1])].id : -1};
     tr.moved = std::max(tr.moved, (tr.filter.position() - tr.birth_position).norm());
+    for (int l : me.legs)
+      if (l >= 0) tr.legs_moved = std::max(tr.legs_moved, legs_[static_cast<std::size_t>(l)].moved);
     if (tr.filter.limit_speed(p_.max_speed))
       update_existence(tr, p_.p_overspeed_human, p_.p_clutter_moving);
-    else if (tr.moved >= p_.motion_threshold)
+    else if (tr.moved >= p_.motion_threshold && tr.legs_moved >= p_.leg_motion_threshold)
       update_existence(tr, p_.p_detect, p_.p_clutter_moving);
     else
       update_existence(tr, p_.p_detect, p_.p_clutter_static);
@@ -177,6 +181,7 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& cands, cons
     tr.hits = 1;
     tr.updated_now = true;
     tr.legs = {legs_[static_cast<std::size_t>(me.legs[0])].id, legs_[static_cast<std::size_t>(me.legs[1])].id};
+    tr.legs_moved = std::max(legs_[static_cast<std::size_t>(me.legs[0])].moved, legs_[static_cast<std::size_t>(me.legs[1])].moved);
     tracks_.push_back(tr);
   }
 

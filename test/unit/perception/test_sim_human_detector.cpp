@@ -164,7 +164,7 @@ TEST_CASE("simulated humans are tracked with a bounded error and few identity sw
   CHECK(s.mean_error() < 0.15);
   CHECK(s.recall() > 0.85);
   CHECK(s.id_switches <= 4);
-  CHECK(s.fp_per_frame() < 0.05);
+  CHECK(s.fp_per_frame() < 0.02);
   CHECK(r.observations > 0);
 }
 
@@ -178,7 +178,7 @@ TEST_CASE("the same from a turning robot (humans leave and re-enter the field of
   CHECK(s.mean_error() < 0.2);
   CHECK(s.recall() > 0.75);
   CHECK(s.id_switches <= 10);
-  CHECK(s.fp_per_frame() < 0.05);
+  CHECK(s.fp_per_frame() < 0.02);
 }
 
 TEST_CASE("pillars, chair legs and a table with leg-sized legs give no human in the simulator") {

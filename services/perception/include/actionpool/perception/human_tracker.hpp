@@ -28,7 +28,10 @@ struct HumanTrackerParams {
   double max_leg_speed = 4.5;       // [m/s] a swinging leg moves faster than the body
   double leg_gate = 0.15;           // [m] leg association radius on top of max_leg_speed * dt
   double leg_coast = 0.5;           // [s] a leg track unseen this long is dropped
-  double motion_threshold = 0.3;    // [m] displacement from the birth place that counts as moving
+  double motion_threshold = 0.3;    // [m] displacement of the centre from its birth place ...
+  double leg_motion_threshold = 0.5; // [m] ... and of one of its legs from where that leg was first
+                                     // seen: a track hopping between static table legs moves its
+                                     // centre, never a leg
   // Kalman filter.
   double accel_sigma = 2.0;         // [m/s^2] white acceleration noise
   double pair_sigma = 0.08;         // [m] centre between two legs (gait sway included)
@@ -55,6 +58,8 @@ struct LegTrack {
   double last_seen = 0;
   bool seen_now = false;
   double diameter = 0;
+  Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();
+  double moved = 0;  // max displacement from birth_position so far
 };
 
 struct HumanTrack {
@@ -65,6 +70,7 @@ struct HumanTrack {
   double born = 0, last_seen = 0;
   Eigen::Vector2d birth_position = Eigen::Vector2d::Zero();
   double moved = 0;      // max displacement from the birth position so far
+  double legs_moved = 0; // max displacement of any leg it was associated with
   int hits = 0, misses = 0;
   bool updated_now = false;
   std::array<int, 2> legs{-1, -1};  // leg-track ids last associated (-1: none)

@@ -11,7 +11,7 @@
 namespace actionpool::perception {
 
 struct LegHeuristics {
-  double min_diameter = 0.05;  // [m]
+  double min_diameter = 0.07;  // [m] chair legs (3 cm, up to 5.5 cm seen with a ray spacing) are thinner
   double max_diameter = 0.25;
   int min_points = 3;
   double max_rms = 0.02;       // circle-fit residual [m]: roundness
