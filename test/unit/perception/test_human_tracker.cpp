@@ -1,0 +1,120 @@
+// The HumanTracker's heuristics one by one (thesis Ch. 7.1.2), fed leg candidates directly:
+// two legs, leg spacing, motion, maximum speed, minimum distance between humans, and track
+// management (birth, confirmation, deletion).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <numbers>
+
+#include "actionpool/perception/human_tracker.hpp"
+
+using namespace actionpool::perception;
+
+namespace {
+LegCandidate leg(double x, double y) { return LegCandidate{{x, y}, 0.12, 0.005, 8}; }
+const VisibilityFn always = [](const Eigen::Vector2d&) { return true; };
+
+// Legs of a human at (x, y) walking along +x, swinging as it goes.
+std::vector<LegCandidate> walker(double x, double y, double speed) {
+  const double swing = speed > 0 ? 0.18 * std::sin(2 * std::numbers::pi * x / 1.2) : 0.0;
+  return {leg(x + swing, y + 0.125), leg(x - swing, y - 0.125)};
+}
+
+int confirmed(const HumanTracker& tr) {
+  int n = 0;
+  for (const auto& t : tr.tracks()) n += t.confirmed ? 1 : 0;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("a standing pair of legs stays tentative; once it walks it is confirmed") {
+  HumanTracker tr;
+  double t = 0;
+  for (int k = 0; k < 100; ++k, t += 0.1) tr.update(t, walker(2.0, 1.0, 0), always);
+  REQUIRE(tr.tracks().size() == 1);
+  CHECK_FALSE(tr.tracks()[0].confirmed);
+  CHECK(tr.tracks()[0].existence == doctest::Approx(tr.params().p_birth));  // seeing it is no evidence
+  double x = 2.0;
+  int scans_to_confirm = -1;
+  for (int k = 0; k < 40; ++k, t += 0.1) {
+    x += 0.1;  // 1 m/s
+    tr.update(t, walker(x, 1.0, 1.0), always);
+    if (scans_to_confirm < 0 && confirmed(tr) == 1) scans_to_confirm = k + 1;
+  }
+  MESSAGE("scans from starting to walk to confirmation: " << scans_to_confirm);
+  CHECK(scans_to_confirm > 0);
+  CHECK(scans_to_confirm <= 15);
+  REQUIRE(tr.tracks().size() == 1);
+  CHECK(tr.tracks()[0].filter.velocity().x() == doctest::Approx(1.0).epsilon(0.2));
+  CHECK(std::abs(tr.tracks()[0].filter.position().x() - x) < 0.1);
+}
+
+TEST_CASE("one leg alone, or legs too far apart, make no human") {
+  HumanTracker tr;
+  for (int k = 0; k < 50; ++k) tr.update(k * 0.1, {leg(1.0 + 0.1 * k, 1.0)}, always);
+  CHECK(tr.tracks().empty());
+  HumanTracker apart;
+  for (int k = 0; k < 50; ++k) apart.update(k * 0.1, {leg(1.0 + 0.1 * k, 1.0), leg(1.0 + 0.1 * k, 1.8)}, always);
+  CHECK(apart.tracks().empty());
+}
+
+TEST_CASE("a pair that moves faster than a human is not confirmed") {
+  HumanTracker tr;
+  double x = 0;
+  for (int k = 0; k < 60; ++k) {
+    x += 0.35;  // 3.5 m/s
+    tr.update(k * 0.1, walker(x, 1.0, 3.5), always);
+  }
+  CHECK(confirmed(tr) == 0);
+  for (const auto& t : tr.tracks()) CHECK(t.filter.velocity().norm() <= tr.params().max_speed + 1e-9);
+  // The same pair is a human for a tracker that allows 5 m/s: it was the speed limit that refused it.
+  HumanTrackerParams fast;
+  fast.max_speed = 5.0;
+  HumanTracker tr5(fast);
+  x = 0;
+  for (int k = 0; k < 60; ++k) {
+    x += 0.35;
+    tr5.update(k * 0.1, walker(x, 1.0, 3.5), always);
+  }
+  CHECK(confirmed(tr5) == 1);
+}
+
+TEST_CASE("two humans are never closer than the minimum distance: one track for nearby pairs") {
+  HumanTracker tr;
+  double x = 1.0;
+  for (int k = 0; k < 40; ++k) {
+    x += 0.1;
+    auto legs = walker(x, 1.0, 1.0);
+    for (const auto& l : walker(x + 0.3, 1.0, 1.0)) legs.push_back(l);  // a second pair 0.3 m ahead
+    tr.update(k * 0.1, legs, always);
+    for (std::size_t a = 0; a < tr.tracks().size(); ++a)
+      for (std::size_t b = a + 1; b < tr.tracks().size(); ++b)
+        CHECK((tr.tracks()[a].filter.position() - tr.tracks()[b].filter.position()).norm() >= tr.params().min_human_distance);
+  }
+}
+
+TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast out of view") {
+  for (bool in_view : {true, false}) {
+    CAPTURE(in_view);
+    HumanTracker tr;
+    double x = 1.0, t = 0;
+    for (int k = 0; k < 30; ++k, t += 0.1) tr.update(t, walker(x += 0.1, 1.0, 1.0), always);
+    REQUIRE(confirmed(tr) == 1);
+    const int id = tr.tracks()[0].id;
+    const VisibilityFn vis = [in_view](const Eigen::Vector2d&) { return in_view; };
+    bool ended = false;
+    double ended_at = 0;
+    for (int k = 0; k < 30 && !ended; ++k, t += 0.1) {
+      tr.update(t, {}, vis);
+      for (const auto& e : tr.ended()) ended = ended || e.id == id;
+      ended_at = t;
+    }
+    CHECK(ended);
+    CHECK(tr.tracks().empty());
+    const double gone_for = ended_at - 2.9;
+    MESSAGE("deleted after " << gone_for << " s " << std::string(in_view ? "in view (misses)" : "out of view (coasting)"));
+    if (in_view) CHECK(gone_for < 1.0);
+    else CHECK(gone_for == doctest::Approx(tr.params().max_coast).epsilon(0.1));
+  }
+}
