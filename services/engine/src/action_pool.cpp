@@ -1106,7 +1106,9 @@ void ActionPool::send_remote(PoolAction& a) {
   req.origin_task = a.task->id;
   req.origin_action = a.id;
   req.action = *a.def;
-  req.action.pool.reset();
+  // The definition keeps its own `pool`: when it names yet another pool, the receiving pool
+  // sends it on (a chain of mutual Actions, SPEC §1.4); naming the receiving pool it runs there.
+  if (req.action.pool && *req.action.pool == a.remote_pool) req.action.pool.reset();
   req.priority = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
   req.parameters = a.params;
   const std::uint64_t gen = exec_->gen;
@@ -1162,7 +1164,11 @@ Result<Id> ActionPool::accept_remote(const RemoteRequest& req) {
   auto t = create_task(def, start, true);
   TaskState* task = find_task(value(t));
   task->origin = RemoteOrigin{req.from_pool, req.origin_action, req.kind};
-  return insert_action(*task, std::make_shared<const proto::Action>(req.action), nullptr, -1, std::nullopt);
+  auto r = insert_action(*task, std::make_shared<const proto::Action>(req.action), nullptr, -1, std::nullopt);
+  // A link of a mutual chain stays mutual: it holds this resource too until the next one ends.
+  if (ok(r) && req.kind == proto::RemoteKind::Mutual)
+    if (PoolAction* a = find(value(r)); a && a->remote != proto::RemoteKind::None) a->remote = proto::RemoteKind::Mutual;
+  return r;
 }
 
 void ActionPool::remote_remove(Id id) {

@@ -195,3 +195,54 @@ TEST_CASE("a remote pool that goes down while running a monitored Action fails i
   CHECK(p.base->task(task)->status == TaskStatus::Failed);
   CHECK(p.base->task(task)->error->message.find("went down") != std::string::npos);
 }
+
+TEST_CASE("mutual Actions chain across several pools: each holds its resource until the last one ends") {
+  hal::VirtualLoop loop;
+  TestResource base_res(loop), ptu_res(loop), arm_res(loop);
+  ScriptedPlanRunner runner(loop);
+  engine::InMemoryStatsStore stats;
+  engine::PoolNetwork net;
+  auto cb = PoolFixture::default_config();
+  auto cp = cb, ca = cb;
+  cp.name = "ptu";
+  ca.name = "arm";
+  engine::ActionPool base(cb, loop, base_res, runner, stats, nullptr, &net);
+  engine::ActionPool ptu(cp, loop, ptu_res, runner, stats, nullptr, &net);
+  engine::ActionPool arm(ca, loop, arm_res, runner, stats, nullptr, &net);
+  RecordingObserver base_ev, arm_ev;
+  base.add_observer(&base_ev);
+  arm.add_observer(&arm_ev);
+  net.attach(base);
+  net.attach(ptu);
+  net.attach(arm);
+  auto grasp = make_action("grasp", {0, 0}, 5.0);
+  grasp.pool = "arm";  // the Action sent to the ptu names the next pool of the chain
+  auto t = make_task("t", 1.0, {TwoPools::remote(grasp, 0, proto::RemoteKind::Mutual)});
+  const auto task = engine::value(base.add_task(t));
+  loop.run_until(2.0);
+  REQUIRE(base.running());
+  REQUIRE(ptu.running());
+  CHECK(ptu.running()->remote == proto::RemoteKind::Mutual);
+  CHECK(ptu.running()->remote_pool == "arm");
+  CHECK(arm.running());
+  CHECK(runner.records.size() == 1);  // only the last link runs an aPlan
+  loop.run_until(100);
+  CHECK(base.task(task)->status == TaskStatus::Completed);
+  CHECK(ptu.size() == 0);
+  CHECK(arm.size() == 0);
+  double arm_done = -1, base_done = -1;
+  for (const auto& e : arm_ev.events)
+    if (e.kind == EventKind::Completed) arm_done = e.time;
+  for (const auto& e : base_ev.events)
+    if (e.kind == EventKind::Completed) base_done = e.time;
+  CHECK(arm_done == doctest::Approx(5.0));
+  CHECK(base_done >= arm_done);
+  // removing the original removes the whole chain
+  const auto t2 = engine::value(base.add_task(t));
+  loop.run_until(102);
+  REQUIRE(arm.size() == 1);
+  REQUIRE(!base.remove_task(t2));
+  loop.run_until(102.1);
+  CHECK(ptu.size() == 0);
+  CHECK(arm.size() == 0);
+}
