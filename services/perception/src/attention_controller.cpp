@@ -127,11 +127,11 @@ AgentStatus AttentionController::describe(const Slot& slot) const {
       who += name;
       if (count > 1) who += " (x" + std::to_string(count) + ")";
     }
-    s.reason = (slot.agent->running() ? "running: demanded by " : "demanded by " + who + " but not started: ");
     if (slot.agent->running())
-      s.reason += who;
+      s.reason = "running: demanded by " + who;
     else
-      s.reason += slot.agent->last_error() ? slot.agent->last_error()->message : "start pending";
+      s.reason = "demanded by " + who + " but not started: " +
+                 (slot.agent->last_error() ? slot.agent->last_error()->message : std::string("start pending"));
   }
   return s;
 }
