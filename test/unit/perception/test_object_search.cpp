@@ -163,3 +163,39 @@ TEST_CASE("the search agent writes the sighting as an observation of the model's
   CHECK(o.existence > 0.9);
   CHECK(sink.flushes() == 1);
 }
+
+TEST_CASE("an object the world model puts in the frame but that is not found is reported missed") {
+  struct MapLocator final : hal::ObjectLocator {
+    std::optional<hal::ObjectPose> pose;
+    std::optional<hal::ObjectPose> locate(proto::Id id) const override { return id == 42 ? pose : std::nullopt; }
+  } locator;
+  struct ScriptedCamera final : hal::Camera {
+    hal::Image frame;
+    hal::Image capture() override { return frame; }
+  } camera;
+  camera.frame = camera_frame({0.0, 0.0, 0.0}, 0.0, 0.0);
+  synth::render_picture(camera.frame, synth::textured_picture(77), kWidth, 2.0, 0.0, 1.0, std::numbers::pi);  // another picture
+  RecordingSink sink;
+  ObjectSearchAgent agent(camera, sink, {model()}, SearchParams{}, 0.5, &locator);
+  REQUIRE_FALSE(agent.start(0));
+
+  locator.pose = hal::ObjectPose{2.5, 0.2, 1.0};  // in front of the camera, ~120 px wide
+  REQUIRE_FALSE(agent.step(0));
+  REQUIRE(sink.observations().size() == 1);
+  CHECK(sink.observations()[0].evidence == Evidence::Missed);
+  CHECK(sink.observations()[0].object_id == 42);
+  CHECK(sink.observations()[0].p_detect == doctest::Approx(0.6));
+
+  for (const auto& elsewhere : {hal::ObjectPose{-2.0, 0.0, 1.0},    // behind the camera
+                                hal::ObjectPose{1.0, 3.0, 1.0},     // outside the field of view
+                                hal::ObjectPose{12.0, 0.0, 1.0}}) {  // too far to be found (26 px)
+    sink.clear();
+    locator.pose = elsewhere;
+    REQUIRE_FALSE(agent.step(1));
+    CHECK(sink.observations().empty());
+  }
+  sink.clear();
+  locator.pose.reset();  // unknown to the world model
+  REQUIRE_FALSE(agent.step(2));
+  CHECK(sink.observations().empty());
+}

@@ -22,6 +22,11 @@ struct SearchParams {
   int max_image_features = 0;  // 0 = all
   double depth_floor = 0.03;   // relative depth std never below this (model error)
   double pixel_floor = 1.0;    // [px] image-centre std never below this
+  // Misses (ObjectSearchAgent with a locator): an object the world model puts in the frame, at
+  // least this wide in pixels, that was not found, is evidence against it — weak evidence, since
+  // it may be hidden behind something.
+  double min_visible_px = 40;
+  double miss_p_detect = 0.6, miss_p_false_alarm = 0.05;
 };
 
 // SIFT features of one camera frame, extracted once and matched against every model.

@@ -38,7 +38,9 @@ struct ObjectObservation {
   double vx = 0, vy = 0, omega = 0;      // world-frame velocity
   bool has_velocity = false;
   Evidence evidence = Evidence::Detected;
-  double existence = 1.0;                // posterior P(object exists) after this evidence
+  // With `filtered`, the agent's posterior P(object exists); otherwise its confidence in this
+  // detection (0 for a miss) — sinks fuse unfiltered evidence with p_detect / p_false_alarm.
+  double existence = 1.0;
   // The agent's detection model, for sinks that fuse existence themselves (the world model).
   double p_detect = 0.9, p_false_alarm = 0.1;
   bool track_ended = false;              // the agent dropped the track: last word on it
