@@ -54,17 +54,11 @@ class BaseResource::GoalCache {
   // The visible nodes of the goal that was at position i of the previous batch, if it is the same
   // goal: selections pass the same Actions in the same order, so this is a sequential scan.
   std::pair<const NodeLink*, std::size_t> get(std::size_t i, Vec2 g, const Planner& planner) {
-    std::uint64_t kx, ky;
-    std::memcpy(&kx, &g.x, 8);
-    std::memcpy(&ky, &g.y, 8);
-    if (i < pos_.size() && pos_[i].kx == kx && pos_[i].ky == ky) return {links_.data() + pos_[i].off, pos_[i].count};
-    const std::size_t gen = generation_;
-    auto r = get(g, planner);
-    if (gen != generation_) pos_.clear();  // the table started over: positions point nowhere
-    if (pos_.size() <= i) pos_.resize(i + 1);
-    pos_[i] = {kx, ky, static_cast<std::uint32_t>(r.first - links_.data()), static_cast<std::uint32_t>(r.second)};
-    return r;
+    Pos& p = position(i, g, planner);
+    return {links_.data() + p.off, p.count};
   }
+  // The wall that last blocked the direct line to the goal at position i (a hint, see LineMap).
+  std::uint32_t* wall_hint(std::size_t i, Vec2 g, const Planner& planner) { return &position(i, g, planner).wall; }
 
   // The goal's visible nodes, computed with `planner` on a miss.
   std::pair<const NodeLink*, std::size_t> get(Vec2 g, const Planner& planner) {
@@ -94,7 +88,21 @@ class BaseResource::GoalCache {
   struct Pos {
     std::uint64_t kx = 0, ky = 0;
     std::uint32_t off = 0, count = 0;
+    std::uint32_t wall = LineMap::kNoWall;
   };
+  Pos& position(std::size_t i, Vec2 g, const Planner& planner) {
+    std::uint64_t kx, ky;
+    std::memcpy(&kx, &g.x, 8);
+    std::memcpy(&ky, &g.y, 8);
+    if (i < pos_.size() && pos_[i].kx == kx && pos_[i].ky == ky) return pos_[i];
+    const std::size_t gen = generation_;
+    auto r = get(g, planner);
+    if (gen != generation_) pos_.clear();  // the table started over: positions point nowhere
+    if (pos_.size() <= i) pos_.resize(i + 1);
+    pos_[i] = {kx, ky, static_cast<std::uint32_t>(r.first - links_.data()), static_cast<std::uint32_t>(r.second),
+               LineMap::kNoWall};
+    return pos_[i];
+  }
   std::vector<Pos> pos_;
   std::size_t generation_ = 0;
   static constexpr std::size_t kMaxEntries = 1u << 20;  // then start over: it refills on demand
@@ -200,7 +208,7 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
       continue;
     }
     std::optional<PathCost> c;
-    if (planner_->free_line(start, *goal) || distance(start, *goal) < 1e-9) {
+    if (distance(start, *goal) < 1e-9 || planner_->free_line(start, *goal, goal_cache_->wall_hint(i, *goal, *planner_))) {
       PathCost d;
       d.direct = true;
       d.length = distance(start, *goal);

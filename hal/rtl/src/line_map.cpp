@@ -115,19 +115,29 @@ struct Query {
 };
 }  // namespace
 
-bool LineMap::free_line_brute(Vec2 a, Vec2 b, double radius) const {
+bool LineMap::free_line_brute(Vec2 a, Vec2 b, double radius, std::uint32_t* wall) const {
   const double r2 = radius * radius;
   const Query q(a, b, radius);
-  for (const auto& w : walls_)
-    if (!q.far(w) && segment_distance_sq(a, b, w.a, w.b) < r2) return false;
+  for (std::uint32_t i = 0; i < walls_.size(); ++i)
+    if (!q.far(walls_[i]) && segment_distance_sq(a, b, walls_[i].a, walls_[i].b) < r2) {
+      *wall = i;
+      return false;
+    }
   return true;
 }
 
 bool LineMap::free_line(Vec2 a, Vec2 b, double radius) const {
+  std::uint32_t none = kNoWall;
+  return free_line(a, b, radius, &none);
+}
+
+bool LineMap::free_line(Vec2 a, Vec2 b, double radius, std::uint32_t* wall) const {
   if (walls_.empty()) return true;
+  if (*wall < walls_.size() && segment_distance_sq(a, b, walls_[*wall].a, walls_[*wall].b) < radius * radius)
+    return false;  // still blocked by the same wall
   if (radius > grid_radius_ || a.x < lo_.x || a.y < lo_.y || a.x > hi_.x || a.y > hi_.y || b.x < lo_.x ||
       b.y < lo_.y || b.x > hi_.x || b.y > hi_.y)
-    return free_line_brute(a, b, radius);
+    return free_line_brute(a, b, radius, wall);
   const double r2 = radius * radius;
   const Query q(a, b, radius);
   bool blocked = false;
@@ -136,6 +146,7 @@ bool LineMap::free_line(Vec2 a, Vec2 b, double radius) const {
       const std::uint32_t w = cell_walls_[k];  // a wall seen in an earlier cell is re-tested: cheap
       if (!q.far(walls_[w]) && segment_distance_sq(a, b, walls_[w].a, walls_[w].b) < r2) {
         blocked = true;
+        *wall = w;
         return true;
       }
     }

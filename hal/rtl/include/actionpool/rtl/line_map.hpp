@@ -32,6 +32,11 @@ class LineMap {
 
   // True if a disc of `radius` can move along the straight line a→b without touching a wall.
   bool free_line(Vec2 a, Vec2 b, double radius) const;
+  // The same, with a hint: `*wall` is a wall that blocked a similar line before (or kNoWall) and is
+  // tested first; a blocked line leaves its blocking wall there. Exact either way; fast when
+  // successive queries (a robot that moved a little, the same target) hit the same wall.
+  static constexpr std::uint32_t kNoWall = 0xffffffffu;
+  bool free_line(Vec2 a, Vec2 b, double radius, std::uint32_t* wall) const;
   // Distance from p to the nearest wall (infinity if there is none).
   double clearance(Vec2 p) const;
   // First hit of the ray origin + t*dir (|dir| = 1) with a wall, t in [0, max_range]; returns
@@ -50,7 +55,7 @@ class LineMap {
   std::vector<std::uint32_t> cell_start_;  // CSR: walls of cell c are cell_walls_[start[c]..start[c+1])
   std::vector<std::uint32_t> cell_walls_;
 
-  bool free_line_brute(Vec2 a, Vec2 b, double radius) const;
+  bool free_line_brute(Vec2 a, Vec2 b, double radius, std::uint32_t* wall) const;
   template <class F>
   void walk_cells(Vec2 a, Vec2 b, F&& visit) const;  // visit(cell index) along a→b; stops on true
 };

@@ -51,6 +51,7 @@ class Planner {
   int dropped_edges() const { return dropped_edges_; }  // roadmap edges that cross a wall
 
   bool free_line(Vec2 a, Vec2 b) const { return map_.free_line(a, b, radius_); }
+  bool free_line(Vec2 a, Vec2 b, std::uint32_t* wall_hint) const { return map_.free_line(a, b, radius_, wall_hint); }
   GoalNodes visible_nodes(Vec2 p) const;
 
   // Dijkstra from every node visible from `start` (cost = straight line to it).
