@@ -53,6 +53,15 @@ TEST_CASE("the grid visibility test agrees with testing every wall") {
   }
   CHECK(free > 1000);
   CHECK(blocked > 1000);
+  // With a blocking-wall hint carried from query to query (as the base Resource does per target):
+  // the same answers, and a blocked line leaves a wall that really blocks it.
+  std::uint32_t hint = LineMap::kNoWall;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 a{u(rng), u(rng)}, b{u(rng), u(rng)};
+    const bool expect = brute_free(walls, a, b, 0.3);
+    REQUIRE(map.free_line(a, b, 0.3, &hint) == expect);
+    if (!expect) REQUIRE(segment_distance_sq(a, b, walls[hint].a, walls[hint].b) < 0.09);
+  }
   // A radius beyond the grid's falls back to the exhaustive test, still right.
   for (int i = 0; i < 2000; ++i) {
     const Vec2 a{u(rng), u(rng)}, b{u(rng), u(rng)};
