@@ -378,3 +378,25 @@ TEST_CASE("SearchObject succeeds on fresh evidence, ignores old evidence, and ti
   f.loop.run_for(10.0);
   CHECK(f.robot.ptu().reserves == reserves);
 }
+
+TEST_CASE("PtuLookAt pauses, resumes and aborts its reservation") {
+  Fixture f;
+  auto r = f.run("ptu_uTaskPtuLookAt", {{"pan", 1.5}});
+  f.loop.run_for(0.5);
+  const double pan = f.robot.ptu().state().pose[0];
+  CHECK(pan == doctest::Approx(0.75).epsilon(0.1));
+  r->pause();
+  f.loop.run_for(5.0);
+  CHECK(f.robot.ptu().state().pose[0] == doctest::Approx(pan));
+  r->resume();
+  REQUIRE(r->run_to_end(f.loop.now() + 5));
+  CHECK(r->done());
+  CHECK(f.robot.ptu().state().pose[0] == doctest::Approx(1.5));
+  auto a = f.run("ptu_uTaskPtuLookAt", {{"pan", -1.5}});
+  f.loop.run_for(0.5);
+  a->abort();
+  const double stopped = f.robot.ptu().state().pose[0];
+  f.loop.run_for(5.0);
+  CHECK(f.robot.ptu().state().pose[0] == doctest::Approx(stopped));
+  CHECK(stopped > 0.5);
+}
