@@ -203,7 +203,7 @@ Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
                  " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $4, $2 - $4), point($1 + $4, $2 + $4))"
                  " AND (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3) <= $4 * $4"
-                 " AND ($5::text = '' OR o.class = $5::text)"
+                 " AND o.id <> 0 AND ($5::text = '' OR o.class = $5::text)"
                  " ORDER BY (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3), o.id"));
   } catch (const std::exception& e) {

@@ -76,7 +76,6 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
       double dx = 3 - p.x, dy = -4 - p.y, dz = -p.z;
       if (dx * dx + dy * dy + dz * dz <= r * r && cls.empty()) expected.insert(wm::kRobotId);
     }
-    if (std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z) <= r && cls.empty()) expected.insert(wm::kWorldId);
     auto got = f.model.near(p, r, cls);
     REQUIRE_MESSAGE(got, got.error().message);
     std::set<wm::Id> ids;
@@ -93,6 +92,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
   }
   CHECK(nonempty >= 20);  // the queries really found something
 
+  for (const auto& o : f.model.near({0, 0, 0}, 1000).value()) CHECK(o.id != wm::kWorldId);  // the frame itself
   auto bad = f.model.near({0, 0, 0}, -1);
   REQUIRE(!bad);
   CHECK(bad.error().message == "near: the radius must be a finite number >= 0");

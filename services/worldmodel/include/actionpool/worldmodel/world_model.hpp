@@ -76,7 +76,8 @@ class WorldModel {
   Result<std::vector<Object>> by_class(std::string_view cls);
   Result<std::vector<Object>> children(Id id);
   // Objects whose world position is within `radius` of `point`, nearest first; optionally of
-  // one class. Index-backed (GiST on the maintained world position).
+  // one class. Index-backed (GiST on the maintained world position). The world (id 0) is the
+  // frame, not a thing at the origin: never in the result.
   Result<std::vector<Object>> near(const Point3& point, double radius, std::string_view cls = {});
   Result<std::int64_t> count();
 
