@@ -6,6 +6,8 @@
 #include "actionpool/cli/command.hpp"
 #include "actionpool/engine/demo.hpp"
 #include "actionpool/engine/interpreter.hpp"
+#include "actionpool/engine/worktask_source.hpp"
+#include "actionpool/proto/xml.hpp"
 #include "actionpool/hal/robot.hpp"
 #include "actionpool/utasks/basic_utasks.hpp"
 
@@ -41,7 +43,9 @@ class NoDevices final : public hal::Robot {
 
 class InterpreterRunner final : public engine::PlanRunner {
  public:
-  explicit InterpreterRunner(hal::EventLoop& loop) : interpreter_(loop, robot_, with_basic_utasks(registry_)) {}
+  InterpreterRunner(hal::EventLoop& loop, const std::filesystem::path& root)
+      : worktasks_(proto::Library::shipped(root)),
+        interpreter_(loop, robot_, with_basic_utasks(registry_), &worktasks_) {}
   std::unique_ptr<engine::PlanRun> start(const proto::Plan& plan, const proto::ValueMap& params,
                                          std::function<void(engine::PlanResult)> done) override {
     return interpreter_.start(plan, params, std::move(done));
@@ -54,6 +58,7 @@ class InterpreterRunner final : public engine::PlanRunner {
   }
   NoDevices robot_;
   hal::UTaskRegistry registry_;
+  engine::LibraryWorkTaskSource worktasks_;
   engine::Interpreter interpreter_;
 };
 
@@ -104,8 +109,8 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
     return cli::kExitFailure;
   }
   o.repo_root = *root;
-  o.make_runner = [](hal::EventLoop& loop) -> std::unique_ptr<engine::PlanRunner> {
-    return std::make_unique<InterpreterRunner>(loop);
+  o.make_runner = [root = *root](hal::EventLoop& loop) -> std::unique_ptr<engine::PlanRunner> {
+    return std::make_unique<InterpreterRunner>(loop, root);
   };
   return engine::run_demo(o, out, err) == 0 ? cli::kExitOk : cli::kExitFailure;
 }
