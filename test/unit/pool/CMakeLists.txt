@@ -1,17 +1,4 @@
-# Pool-service tests (pool_test_<topic>); those that need PostgreSQL share the worldmodel tests'
-# private cluster fixture (test/unit/worldmodel/CMakeLists.txt).
-if(NOT TARGET actionpool::pool)
-  return()
+# Pool-service tests; they share the world-model tests' private PostgreSQL cluster.
+if(TARGET actionpool::pool)
+  actionpool_test_folder(pool LIBS actionpool::pool PG)
 endif()
-if(NOT TARGET PkgConfig::PQXX)
-  pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx)
-endif()
-set(_pg_dir ${PROJECT_BINARY_DIR}/var/pg-test)
-file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(_src ${_tests})
-  get_filename_component(_name ${_src} NAME_WE)
-  actionpool_test(pool_${_name} SOURCES ${_src} LIBS actionpool::pool PkgConfig::PQXX)
-  target_include_directories(pool_${_name} PRIVATE ${PROJECT_SOURCE_DIR}/test/support)
-  target_compile_definitions(pool_${_name} PRIVATE ACTIONPOOL_TEST_PG_DIR="${_pg_dir}")
-  set_tests_properties(pool_${_name} PROPERTIES FIXTURES_REQUIRED worldmodel_pg)
-endforeach()

@@ -1,12 +1,1 @@
-# One doctest executable per test_*.cpp file in this folder (sim_test_<topic>).
-set(_libs)
-foreach(_lib actionpool::sim)
-  if(TARGET ${_lib})
-    list(APPEND _libs ${_lib})
-  endif()
-endforeach()
-file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(_src ${_tests})
-  get_filename_component(_name ${_src} NAME_WE)
-  actionpool_test(sim_${_name} SOURCES ${_src} LIBS ${_libs})
-endforeach()
+actionpool_test_folder(sim LIBS actionpool::sim)
