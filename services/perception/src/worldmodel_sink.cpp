@@ -46,6 +46,24 @@ wm::Observation measurement(Id object, const ObjectObservation& obs) {
   return w;
 }
 
+// A filtered estimate in world coordinates becomes the object's stored state (pose, variances,
+// covariances, velocity, evidence time); place A and B stay as they are.
+void set_world_estimate(wm::Object& o, const ObjectObservation& obs) {
+  o.place.x = obs.x;
+  o.place.y = obs.y;
+  o.place.z = obs.z;
+  o.place.g = obs.yaw;
+  o.place_var.x = var_floor(obs.var(0));
+  o.place_var.y = var_floor(obs.var(1));
+  o.place_var.z = var_floor(obs.var(2));
+  if (obs.var(3) > 0) o.place_var.g = obs.var(3);
+  o.place_var.xy = obs.cov(0, 1);
+  o.place_var.xz = obs.cov(0, 2);
+  o.place_var.yz = obs.cov(1, 2);
+  if (obs.has_velocity) o.speed = wm::Velocity{obs.vx, obs.vy, 0, obs.omega};
+  o.time = obs.stamp;
+}
+
 }  // namespace
 
 WorldModelSink::WorldModelSink(wm::WorldModel& model, Options options) : model_(model), options_(options) {}
@@ -65,16 +83,7 @@ std::variant<Id, proto::Error> WorldModelSink::resolve(const ObjectObservation& 
   o.name = obs.track_key;
   o.cls = obs.cls;
   o.node = wm::kWorldId;
-  o.place = wm::Pose{obs.x, obs.y, obs.z, 0, 0, obs.yaw};
-  o.place_var.x = var_floor(obs.var(0));
-  o.place_var.y = var_floor(obs.var(1));
-  o.place_var.z = var_floor(obs.var(2));
-  if (obs.var(3) > 0) o.place_var.g = obs.var(3);
-  o.place_var.xy = obs.cov(0, 1);
-  o.place_var.xz = obs.cov(0, 2);
-  o.place_var.yz = obs.cov(1, 2);
-  if (obs.has_velocity) o.speed = wm::Velocity{obs.vx, obs.vy, 0, obs.omega};
-  o.time = obs.stamp;
+  set_world_estimate(o, obs);
   o.existence = std::clamp(obs.existence, 0.001, 0.999);
   if (obs.cls == "human") o.shape = "cylinder";
   auto r = model_.create(o);
@@ -128,19 +137,7 @@ std::optional<proto::Error> WorldModelSink::flush() {
       o.existence = std::clamp(obs.track_ended ? std::min(obs.existence, 0.05) : obs.existence, 0.001, 0.999);
       if (!seen) return;
       if (o.node != wm::kWorldId) return;  // see below: fused in its parent's frame instead
-      o.place.x = obs.x;
-      o.place.y = obs.y;
-      o.place.z = obs.z;
-      o.place.g = obs.yaw;
-      o.place_var.x = var_floor(obs.var(0));
-      o.place_var.y = var_floor(obs.var(1));
-      o.place_var.z = var_floor(obs.var(2));
-      if (obs.var(3) > 0) o.place_var.g = obs.var(3);
-      o.place_var.xy = obs.cov(0, 1);
-      o.place_var.xz = obs.cov(0, 2);
-      o.place_var.yz = obs.cov(1, 2);
-      if (obs.has_velocity) o.speed = wm::Velocity{obs.vx, obs.vy, 0, obs.omega};
-      o.time = obs.stamp;
+      set_world_estimate(o, obs);
     });
     if (!r) {
       if (!first) first = wm::to_proto(r.error(), "world-model sink");
