@@ -22,4 +22,4 @@ endfunction()
 # The loader itself must be instrumented too, so fuzz_xml compiles proto's XML sources directly.
 file(GLOB _proto_xml_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/proto/src/*.cpp)
 actionpool_fuzz(fuzz_xml SOURCES proto/fuzz_xml.cpp ${_proto_xml_src} LIBS pugixml::pugixml nlohmann_json::nlohmann_json)
-target_include_directories(fuzz_xml PRIVATE ${PROJECT_SOURCE_DIR}/proto/include)
+target_include_directories(fuzz_xml PRIVATE ${PROJECT_SOURCE_DIR}/proto/include ${PROJECT_SOURCE_DIR}/test/support)

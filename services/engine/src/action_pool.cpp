@@ -752,13 +752,11 @@ void ActionPool::start(PoolAction& a) {
   if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
     remote_->notify({RemoteNotice::Kind::Started, config_.name, task.origin->pool, task.origin->action, a.id, {}});
   if (a.remote == proto::RemoteKind::Unmonitored || a.remote == proto::RemoteKind::Monitored) {
-    exec_->stage = Stage::Sending;
-    set_status(a, ActionStatus::Sending);
+    enter_stage(a, Stage::Sending, ActionStatus::Sending);
     send_remote(a);
     return;
   }
-  exec_->stage = Stage::Reserving;
-  set_status(a, ActionStatus::Reserving);
+  enter_stage(a, Stage::Reserving, ActionStatus::Reserving);
   emit(EventKind::Reserving, task.id, a.id, a.def->name);
   if (a.target.is_self() || a.remote == proto::RemoteKind::Mutual) {
     // objectID=1: no reservation. A mutual original keeps the resource where it is (SPEC §1.4).
@@ -790,12 +788,17 @@ void ActionPool::start(PoolAction& a) {
   if (exec_ && exec_->gen == gen) exec_->reservation = std::move(res);
 }
 
-void ActionPool::begin_el_start() {
-  PoolAction* a = find(exec_->action);
-  exec_->stage = Stage::ElStart;
+// Each stage's time (a reservation's, an aPlan's) is measured from its start, less paused time.
+void ActionPool::enter_stage(PoolAction& a, Stage stage, ActionStatus status) {
+  exec_->stage = stage;
   exec_->stage_started_at = loop_.now();
   exec_->stage_paused_total = 0;
-  set_status(*a, ActionStatus::ElStart);
+  set_status(a, status);
+}
+
+void ActionPool::begin_el_start() {
+  PoolAction* a = find(exec_->action);
+  enter_stage(*a, Stage::ElStart, ActionStatus::ElStart);
   const std::uint64_t gen = exec_->gen;
   run_interactions(a->def->el_start, *a, exec_->applied_start, [this, gen] {
     if (!exec_ || exec_->gen != gen) return;
@@ -817,10 +820,7 @@ void ActionPool::begin_el_start() {
 
 void ActionPool::begin_plan() {
   PoolAction* a = find(exec_->action);
-  exec_->stage = Stage::Plan;
-  exec_->stage_started_at = loop_.now();
-  exec_->stage_paused_total = 0;
-  set_status(*a, ActionStatus::Running);
+  enter_stage(*a, Stage::Plan, ActionStatus::Running);
   emit(EventKind::Started, a->task->id, a->id, a->def->name);
   if (a->remote == proto::RemoteKind::Mutual) {
     send_remote(*a);  // the "aPlan" holds the resource until the remote Action ends
@@ -861,8 +861,7 @@ void ActionPool::plan_done(PlanResult result) {
 
 void ActionPool::begin_el_final() {
   PoolAction* a = find(exec_->action);
-  exec_->stage = Stage::ElFinal;
-  set_status(*a, ActionStatus::ElFinal);
+  enter_stage(*a, Stage::ElFinal, ActionStatus::ElFinal);
   const std::uint64_t gen = exec_->gen;
   std::vector<ElCommand> applied;  // ELfinal is the Action's effect; it is not undone
   run_interactions(a->def->el_final, *a, applied, [this, gen] {

@@ -6,48 +6,13 @@
 #include <variant>
 
 #include "actionpool/proto/xml.hpp"
+#include "proto_strip.hpp"
 
 namespace {
 
 using namespace actionpool::proto;
 
-void strip(Parameter& p) { p.line = 0; }
-void strip(Plan& plan) {
-  for (auto& p : plan.parameters) strip(p);
-  for (auto& p : plan.return_values) strip(p);
-  for (auto& n : plan.nodes) {
-    n.line = 0;
-    for (auto& p : n.parameters) strip(p);
-    for (auto& p : n.return_values) strip(p);
-  }
-  for (auto& c : plan.connections) c.line = 0;
-}
-void strip(ElDef& el) {
-  el.line = 0;
-  el.source_file.clear();
-  for (auto& r : el.responses) r.line = 0;
-}
-void strip(Action& a) {
-  a.line = 0;
-  a.source_file.clear();
-  for (auto* list : {&a.el_start, &a.el_final}) {
-    for (auto& in : *list) {
-      in.line = 0;
-      if (in.header) strip(*in.header);
-    }
-  }
-  strip(a.plan);
-}
-void strip(Task& t) {
-  t.line = 0;
-  t.source_file.clear();
-  for (auto& x : t.targets) x.line = 0;
-  for (auto& p : t.parameters) strip(p);
-  for (auto& e : t.entries) {
-    e.line = 0;
-    for (auto& p : e.parameters) strip(p);
-  }
-}
+using actionpool::test::strip;
 
 std::string save(const Document& doc) {
   return std::visit(

@@ -215,6 +215,7 @@ class ActionPool {
   void schedule_selection();
   void select();
   void start(PoolAction& a);
+  void enter_stage(PoolAction& a, Stage stage, ActionStatus status);
   void begin_el_start();
   void begin_plan();
   void plan_done(PlanResult result);
