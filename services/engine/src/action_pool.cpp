@@ -13,9 +13,14 @@ namespace {
 
 constexpr std::uint32_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
 
-proto::Error make_error(std::string message, std::string source,
-                        proto::Severity severity = proto::Severity::Fatal) {
-  return proto::Error{std::move(message), severity, std::move(source)};
+using proto::ErrorCode;
+using proto::make_error;
+using proto::Result;
+using proto::Status;
+
+proto::Error no_such(std::string_view what, Id id, const std::string& pool) {
+  return make_error(ErrorCode::NotFound, "no " + std::string(what) + " " + std::to_string(id) + " in pool '" + pool + "'",
+                    "pool " + pool);
 }
 
 std::string number(double v) {
@@ -234,7 +239,7 @@ Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) {
   // Refuse a Task whose entries are not resolved, before changing anything.
   for (const auto& e : task.entries) {
     if (!e.filename.empty() && !e.action) {
-      return make_error("Task '" + task.name + "': entry '" + e.filename + "' (line " +
+      return make_error(ErrorCode::InvalidArgument, "Task '" + task.name + "': entry '" + e.filename + "' (line " +
                             std::to_string(e.line) + ") has no resolved Action definition",
                         "pool " + config_.name);
     }
@@ -243,16 +248,16 @@ Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) {
 }
 
 Result<Id> ActionPool::add_task_file(const std::string& name, const TaskStart& start) {
-  if (!config_.library) return make_error("pool '" + config_.name + "' has no task library configured", "pool " + config_.name);
+  if (!config_.library) return make_error(ErrorCode::Conflict, "pool '" + config_.name + "' has no task library configured", "pool " + config_.name);
   std::string file = name;
   if (file.size() < 4 || file.substr(file.size() - 4) != ".xml") file += ".xml";
   auto path = config_.library->find(config_.library->task_dirs, file);
-  if (!path) return make_error("no Task file '" + file + "' in the task library", "pool " + config_.name);
+  if (!path) return make_error(ErrorCode::NotFound, "no Task file '" + file + "' in the task library", "pool " + config_.name);
   auto loaded = proto::load_task(*path);
-  if (!loaded) return make_error(loaded.diagnostics.str(), path->string());
+  if (!loaded) return make_error(ErrorCode::InvalidArgument, loaded.diagnostics.str(), path->string());
   proto::Diagnostics diags;
   proto::resolve(*loaded.value, *config_.library, diags);
-  if (diags.has_errors()) return make_error(diags.str(), path->string());
+  if (diags.has_errors()) return make_error(ErrorCode::InvalidArgument, diags.str(), path->string());
   return add_task(std::move(*loaded.value), start);
 }
 
@@ -354,7 +359,7 @@ void ActionPool::add_next_sets(TaskState& task) {
         const auto& entry = task.def->entries[idx];
         if (!entry.action) continue;  // refused at add_task
         auto def = std::make_shared<const proto::Action>(*entry.action);
-        if (ok(insert_action(task, def, &entry, gen, std::nullopt))) {
+        if (insert_action(task, def, &entry, gen, std::nullopt).ok()) {
           ++task.set_pending;
           task.added_this_cycle = true;
         }
@@ -458,21 +463,21 @@ Result<Id> ActionPool::add_action(proto::Action action, std::optional<double> pr
   TaskStart start;
   start.parameters = std::move(parameters);
   auto t = create_task(def, start, true);
-  TaskState* task = find_task(value(t));
+  TaskState* task = find_task(t.value());
   auto r = insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, std::nullopt);
   return r;
 }
 
 Result<Id> ActionPool::add_action_to_task(Id task_id, proto::Action action, std::optional<double> priority) {
   TaskState* task = find_task(task_id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(task_id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!task || task->finished()) return no_such("Task", task_id, config_.name);
   if (task->status == TaskStatus::Idle) task->status = TaskStatus::Active;
   return insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, priority);
 }
 
 Result<Id> ActionPool::add_placeholder(Id task_id, std::string name) {
   TaskState* task = find_task(task_id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(task_id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!task || task->finished()) return no_such("Task", task_id, config_.name);
   proto::Action a;
   a.name = std::move(name);
   return insert_action(*task, std::make_shared<const proto::Action>(std::move(a)), nullptr, -1, std::nullopt);
@@ -480,62 +485,62 @@ Result<Id> ActionPool::add_placeholder(Id task_id, std::string name) {
 
 Status ActionPool::remove_task(Id id) {
   TaskState* task = find_task(id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!task || task->finished()) return no_such("Task", id, config_.name);
   finish_task(*task, TaskStatus::Removed);
-  return std::nullopt;
+  return {};
 }
 
 Status ActionPool::remove_action(Id id) {
   PoolAction* a = find(id);
-  if (!a) return make_error("no Action " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!a) return no_such("Action", id, config_.name);
   if (exec_ && exec_->action == id) {
     interrupt_running("removed", true);
   } else {
     erase_action(id, EventKind::Removed, "removed");
   }
   schedule_selection();
-  return std::nullopt;
+  return {};
 }
 
 Status ActionPool::restart_action(Id id) {
   PoolAction* a = find(id);
-  if (!a) return make_error("no Action " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!a) return no_such("Action", id, config_.name);
   if (exec_ && exec_->action == id) interrupt_running("restarted", false);
   schedule_selection();
-  return std::nullopt;
+  return {};
 }
 
 Status ActionPool::pause_task(Id id) {
   TaskState* task = find_task(id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
-  if (task->paused) return std::nullopt;
+  if (!task || task->finished()) return no_such("Task", id, config_.name);
+  if (task->paused) return {};
   task->paused = true;
   emit(EventKind::TaskPaused, id, 0, task->def->name, {}, task->error);
   if (exec_) {
     if (auto* r = find(exec_->action); r && r->task == task) interrupt_running("task paused", false);
   }
   schedule_selection();
-  return std::nullopt;
+  return {};
 }
 
 Status ActionPool::resume_task(Id id) {
   TaskState* task = find_task(id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
-  if (!task->paused) return std::nullopt;
+  if (!task || task->finished()) return no_such("Task", id, config_.name);
+  if (!task->paused) return {};
   task->paused = false;
   task->error.reset();
   emit(EventKind::TaskResumed, id, 0, task->def->name);
   schedule_selection();
-  return std::nullopt;
+  return {};
 }
 
 Status ActionPool::set_priority(Id id, double priority) {
   TaskState* task = find_task(id);
-  if (!task || task->finished()) return make_error("no Task " + std::to_string(id) + " in pool '" + config_.name + "'", "pool " + config_.name);
+  if (!task || task->finished()) return no_such("Task", id, config_.name);
   task->base_priority = priority;
   emit(EventKind::PriorityChanged, id, 0, task->def->name, number(task->priority(config_.focus_bonus)));
   schedule_selection();
-  return std::nullopt;
+  return {};
 }
 
 void ActionPool::pause() {
@@ -1011,11 +1016,12 @@ void ActionPool::run_interactions(const std::vector<proto::ElInteraction>& list,
         if (auto p = config_.library->find(config_.library->el_dirs, ia.filename)) {
           auto l = proto::load_el(*p);
           if (l) c.def = *l.value;
-          else record_error(a.task->id, a.id, make_error(l.diagnostics.str(), p->string()));
+          else record_error(a.task->id, a.id, make_error(ErrorCode::InvalidArgument, l.diagnostics.str(), p->string()));
         }
       }
       if (!c.def) {
-        record_error(a.task->id, a.id, make_error("EL " + std::to_string(ia.el_id) + ": no definition for '" + ia.filename + "'",
+        record_error(a.task->id, a.id, make_error(ErrorCode::NotFound,
+                                                  "EL " + std::to_string(ia.el_id) + ": no definition for '" + ia.filename + "'",
                                                   "Action " + a.def->name));
         continue;
       }
@@ -1051,7 +1057,7 @@ void ActionPool::run_interactions(const std::vector<proto::ElInteraction>& list,
     const Id task_id = a.task->id, action_id = a.id;
     els_->apply(c, [this, pending, done, alive, task_id, action_id](Status s) {
       if (auto l = alive.lock(); !l || !*l) return;
-      if (s) record_error(task_id, action_id, *s);
+      if (!s.ok()) record_error(task_id, action_id, s.error());
       if (--*pending == 0) (*done)();
     });
   }
@@ -1071,7 +1077,7 @@ void ActionPool::undo_interactions(const std::vector<ElCommand>& applied) {
     }
     emit(c.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, c.task, c.action,
          c.def ? c.def->exe_filename : c.filename, "EL " + std::to_string(c.el) + " (undo ELstart)");
-    els_->apply(c, [](Status) {});
+    els_->apply(c, [](const Status&) {});
   }
 }
 
@@ -1086,7 +1092,7 @@ void ActionPool::stop_task_els(TaskState& task) {
     c.task = task.id;
     c.el = el;
     emit(EventKind::ElStopped, task.id, 0, {}, "EL " + std::to_string(el) + " (Task ended)");
-    els_->apply(c, [](Status) {});
+    els_->apply(c, [](const Status&) {});
   }
 }
 
@@ -1094,7 +1100,7 @@ void ActionPool::stop_task_els(TaskState& task) {
 
 void ActionPool::send_remote(PoolAction& a) {
   if (!remote_) {
-    fail_running(make_error("no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
+    fail_running(make_error(ErrorCode::Unavailable, "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
                             "pool " + config_.name));
     return;
   }
@@ -1118,17 +1124,17 @@ void ActionPool::send_remote(PoolAction& a) {
     PoolAction* sa = find(id);
     const bool current = exec_ && exec_->gen == gen && exec_->action == id;
     if (!sa || !current) {  // interrupted or removed meanwhile: take the remote one back
-      if (ok(r) && remote_ && (!sa || sa->remote != proto::RemoteKind::Unmonitored)) {
+      if (r.ok() && remote_ && (!sa || sa->remote != proto::RemoteKind::Unmonitored)) {
         std::string pool = sa ? sa->remote_pool : std::string();
-        if (!pool.empty()) remote_->remove(pool, value(r));
+        if (!pool.empty()) remote_->remove(pool, r.value());
       }
       return;
     }
-    if (!ok(r)) {
-      handle_error(id, error(r));
+    if (!r.ok()) {
+      handle_error(id, r.error());
       return;
     }
-    sa->remote_id = value(r);
+    sa->remote_id = r.value();
     emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name,
          "to pool " + sa->remote_pool + " as Action " + std::to_string(sa->remote_id));
     if (sa->remote == proto::RemoteKind::Mutual) return;  // stays running until the remote one ends
@@ -1161,12 +1167,12 @@ Result<Id> ActionPool::accept_remote(const RemoteRequest& req) {
   TaskStart start;
   start.parameters = req.parameters;
   auto t = create_task(def, start, true);
-  TaskState* task = find_task(value(t));
+  TaskState* task = find_task(t.value());
   task->origin = RemoteOrigin{req.from_pool, req.origin_action, req.kind};
   auto r = insert_action(*task, std::make_shared<const proto::Action>(req.action), nullptr, -1, std::nullopt);
   // A link of a mutual chain stays mutual: it holds this resource too until the next one ends.
-  if (ok(r) && req.kind == proto::RemoteKind::Mutual)
-    if (PoolAction* a = find(value(r)); a && a->remote != proto::RemoteKind::None) a->remote = proto::RemoteKind::Mutual;
+  if (r.ok() && req.kind == proto::RemoteKind::Mutual)
+    if (PoolAction* a = find(r.value()); a && a->remote != proto::RemoteKind::None) a->remote = proto::RemoteKind::Mutual;
   return r;
 }
 
@@ -1174,7 +1180,7 @@ void ActionPool::remote_remove(Id id) {
   PoolAction* a = find(id);
   if (!a) return;
   if (a->task->origin) a->task->origin->kind = proto::RemoteKind::Unmonitored;  // the origin asked: no notice back
-  remove_action(id);
+  static_cast<void>(remove_action(id));  // cannot fail: the Action was just found
 }
 
 void ActionPool::remote_notice(const RemoteNotice& n) {
@@ -1194,7 +1200,7 @@ void ActionPool::remote_notice(const RemoteNotice& n) {
       }
       return;
     case RemoteNotice::Kind::Failed: {
-      proto::Error err = n.error.value_or(make_error("remote Action failed", "pool " + n.from_pool));
+      proto::Error err = n.error.value_or(make_error(ErrorCode::Failed, "remote Action failed", "pool " + n.from_pool));
       a->remote_id = 0;
       if (running || a->status == ActionStatus::RemotePending) handle_error(a->id, err);
       return;
@@ -1224,23 +1230,23 @@ void ActionPool::remote_notice(const RemoteNotice& n) {
 
 std::optional<proto::Action> ActionPool::load_action_file(const std::string& filename, proto::Error& err) const {
   if (!config_.library) {
-    err = make_error("pool '" + config_.name + "' has no library to load '" + filename + "'", "pool " + config_.name);
+    err = make_error(ErrorCode::Conflict, "pool '" + config_.name + "' has no library to load '" + filename + "'", "pool " + config_.name);
     return std::nullopt;
   }
   auto p = config_.library->find(config_.library->action_dirs, filename);
   if (!p) {
-    err = make_error("no Action file '" + filename + "' in the library", "pool " + config_.name);
+    err = make_error(ErrorCode::NotFound, "no Action file '" + filename + "' in the library", "pool " + config_.name);
     return std::nullopt;
   }
   auto l = proto::load_action(*p);
   if (!l) {
-    err = make_error(l.diagnostics.str(), p->string());
+    err = make_error(ErrorCode::InvalidArgument, l.diagnostics.str(), p->string());
     return std::nullopt;
   }
   proto::Diagnostics diags;
   proto::resolve(*l.value, *config_.library, diags);
   if (diags.has_errors()) {
-    err = make_error(diags.str(), p->string());
+    err = make_error(ErrorCode::InvalidArgument, diags.str(), p->string());
     return std::nullopt;
   }
   return std::move(*l.value);
@@ -1248,47 +1254,47 @@ std::optional<proto::Action> ActionPool::load_action_file(const std::string& fil
 
 Status ActionPool::apply_response(const proto::Response& r, const ElContext& from) {
   const std::string src = "EL " + std::to_string(from.el) + " of Task " + std::to_string(from.task);
-  auto fail = [&](std::string msg) -> Status {
-    proto::Error e = make_error("response '" + r.command + "': " + std::move(msg), src);
+  auto fail = [&](ErrorCode code, std::string msg) -> Status {
+    proto::Error e = make_error(code, "response '" + r.command + "': " + std::move(msg), src);
     record_error(from.task, from.action, e);
     return e;
   };
-  if (!r.pool.empty() && !is_me(r.pool)) return fail("addressed to pool '" + r.pool + "', not '" + config_.name + "'");
+  if (!r.pool.empty() && !is_me(r.pool)) return fail(ErrorCode::InvalidArgument, "addressed to pool '" + r.pool + "', not '" + config_.name + "'");
   const Id task = r.task_id.value_or(from.task);
   const Id action = r.action_id.value_or(from.action);
   const std::string& c = r.command;
   if (c == "addAction") {
     proto::Error err;
     auto def = load_action_file(r.filename, err);
-    if (!def) return fail(err.message);
+    if (!def) return fail(err.code, err.message);
     TaskState* t = find_task(task);
     Result<Id> res = t && !t->finished() ? add_action_to_task(task, std::move(*def), r.priority)
                                          : add_action(std::move(*def), r.priority);
-    if (!ok(res)) return fail(error(res).message);
-    return std::nullopt;
+    if (!res.ok()) return fail(res.error().code, res.error().message);
+    return {};
   }
   if (c == "removeAction" || c == "restartAction") {
-    if (!find(action)) return fail("no Action " + std::to_string(action));
+    if (!find(action)) return fail(ErrorCode::NotFound, "no Action " + std::to_string(action));
     return c == "removeAction" ? remove_action(action) : restart_action(action);
   }
   if (c == "addTask") {
     TaskStart s;
     s.priority = r.priority;
     auto res = add_task_file(r.filename, s);
-    if (!ok(res)) return fail(error(res).message);
-    return std::nullopt;
+    if (!res.ok()) return fail(res.error().code, res.error().message);
+    return {};
   }
   if (c == "removeTask" || c == "pauseTask" || c == "resumeTask" || c == "setPriority") {
     TaskState* t = find_task(task);
-    if (!t || t->finished()) return fail("no Task " + std::to_string(task));
+    if (!t || t->finished()) return fail(ErrorCode::NotFound, "no Task " + std::to_string(task));
     if (c == "removeTask") return remove_task(task);
     if (c == "pauseTask") return pause_task(task);
     if (c == "resumeTask") return resume_task(task);
-    if (!r.priority) return fail("setPriority needs a priority");
+    if (!r.priority) return fail(ErrorCode::InvalidArgument, "setPriority needs a priority");
     return set_priority(task, *r.priority);
   }
   if (c == "addEL" || c == "removeEL") {
-    if (!els_) return fail("pool has no EL port");
+    if (!els_) return fail(ErrorCode::Unavailable, "pool has no EL port");
     ElCommand cmd;
     cmd.pool = config_.name;
     cmd.task = task;
@@ -1297,11 +1303,11 @@ Status ActionPool::apply_response(const proto::Response& r, const ElContext& fro
     cmd.filename = r.filename;
     if (c == "addEL") {
       cmd.kind = ElCommand::Kind::Start;
-      if (!config_.library) return fail("pool has no library to load '" + r.filename + "'");
+      if (!config_.library) return fail(ErrorCode::Conflict, "pool has no library to load '" + r.filename + "'");
       auto p = config_.library->find(config_.library->el_dirs, r.filename);
-      if (!p) return fail("no EL file '" + r.filename + "' in the library");
+      if (!p) return fail(ErrorCode::NotFound, "no EL file '" + r.filename + "' in the library");
       auto l = proto::load_el(*p);
-      if (!l) return fail(l.diagnostics.str());
+      if (!l) return fail(ErrorCode::InvalidArgument, l.diagnostics.str());
       cmd.def = *l.value;
       if (TaskState* t = find_task(task)) t->els.push_back(cmd.el);
       el_defs_.emplace_back(std::make_pair(task, cmd.el), *cmd.def);
@@ -1311,10 +1317,10 @@ Status ActionPool::apply_response(const proto::Response& r, const ElContext& fro
     }
     emit(cmd.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, task, action,
          cmd.def ? cmd.def->exe_filename : r.filename, "EL " + std::to_string(cmd.el));
-    els_->apply(cmd, [](Status) {});
-    return std::nullopt;
+    els_->apply(cmd, [](const Status&) {});
+    return {};
   }
-  return fail("unknown command (expected addAction, removeAction, restartAction, addTask, removeTask, "
+  return fail(ErrorCode::InvalidArgument, "unknown command (expected addAction, removeAction, restartAction, addTask, removeTask, "
               "pauseTask, resumeTask, addEL, removeEL or setPriority)");
 }
 
@@ -1324,7 +1330,7 @@ void ActionPool::report_el_error(const ElContext& from, proto::Error error) {
   if (!t || t->finished()) return;
   if (error.severity == proto::Severity::Recoverable) {
     t->error = error;
-    pause_task(from.task);
+    static_cast<void>(pause_task(from.task));  // cannot fail: the Task is live
   } else {
     finish_task(*t, TaskStatus::Failed, error);
   }

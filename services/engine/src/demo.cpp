@@ -118,16 +118,16 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
   out << "ActionPool demo: one base pool (straight-line motion at 1 m/s, turning at 1 rad/s), "
          "greedy selection by thesis eq. 5.1\n";
   auto patrol = pool.add_task_file("patrol");
-  if (!ok(patrol)) {
-    err << "demo: cannot start patrol: " << error(patrol).message << "\n";
+  if (!patrol.ok()) {
+    err << "demo: cannot start patrol: " << patrol.error().message << "\n";
     return 1;
   }
   bool failed = false;
   loop.call_at(o.fetch_drink_at, [&] {
     out << "t=" << fmt(2, loop.now()) << " -- operator adds Task fetchDrink (priority 0.9)\n";
     auto r = pool.add_task_file("fetchDrink");
-    if (!ok(r)) {
-      err << "demo: cannot start fetchDrink: " << error(r).message << "\n";
+    if (!r.ok()) {
+      err << "demo: cannot start fetchDrink: " << r.error().message << "\n";
       failed = true;
     }
   });
@@ -140,7 +140,10 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
       failed = true;
       return;
     }
-    pool.add_action(std::move(*a.value), 0.25);
+    if (auto added = pool.add_action(std::move(*a.value), 0.25); !added.ok()) {
+      err << "demo: cannot add CheckStove: " << added.error().message << "\n";
+      failed = true;
+    }
   });
   loop.run_until(o.until);
   if (failed) return 1;

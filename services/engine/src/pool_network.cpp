@@ -22,7 +22,7 @@ void PoolNetwork::set_down(const std::string& pool, bool down) {
     n.to_pool = it->second.pool;
     n.origin_action = it->second.action;
     n.remote_action = it->first.second;
-    n.error = proto::Error{"pool '" + pool + "' went down", proto::Severity::Fatal, "pool " + pool};
+    n.error = proto::make_error(proto::ErrorCode::Unavailable, "pool '" + pool + "' went down", "pool " + pool);
     it = outstanding_.erase(it);
     notify(n);
   }
@@ -42,27 +42,29 @@ void PoolNetwork::resume_robot() {
     if (!down_.count(name)) p->resume();
 }
 
-void PoolNetwork::send(const RemoteRequest& request, std::function<void(Result<Id>)> accepted) {
+void PoolNetwork::send(const RemoteRequest& request, std::function<void(proto::Result<Id>)> accepted) {
   ActionPool* from = pool(request.from_pool);
   ActionPool* to = pool(request.to_pool);
   if (!from) return;  // the sender is not attached: nobody to answer
   if (!to || !is_up(request.to_pool)) {
     const std::string why = to ? "is down" : "does not exist";
-    from->loop().post([accepted, why, request] {
-      accepted(proto::Error{"remote Action '" + request.action.name + "': pool '" + request.to_pool + "' " + why,
-                            proto::Severity::Fatal, "pool " + request.from_pool});
+    const proto::ErrorCode code = to ? proto::ErrorCode::Unavailable : proto::ErrorCode::NotFound;
+    from->loop().post([accepted, why, code, request] {
+      accepted(proto::make_error(code, "remote Action '" + request.action.name + "': pool '" + request.to_pool + "' " + why,
+                                 "pool " + request.from_pool));
     });
     return;
   }
   to->loop().post([this, request, accepted] {
     ActionPool* target = pool(request.to_pool);
     ActionPool* origin = pool(request.from_pool);
-    Result<Id> r = target && is_up(request.to_pool)
-                       ? target->accept_remote(request)
-                       : Result<Id>(proto::Error{"pool '" + request.to_pool + "' is down", proto::Severity::Fatal,
-                                                 "pool " + request.from_pool});
-    if (ok(r) && request.kind != proto::RemoteKind::Unmonitored)
-      outstanding_[{request.to_pool, value(r)}] = Origin{request.from_pool, request.origin_action};
+    proto::Result<Id> r = target && is_up(request.to_pool)
+                              ? target->accept_remote(request)
+                              : proto::Result<Id>(proto::make_error(proto::ErrorCode::Unavailable,
+                                                                    "pool '" + request.to_pool + "' is down",
+                                                                    "pool " + request.from_pool));
+    if (r.ok() && request.kind != proto::RemoteKind::Unmonitored)
+      outstanding_[{request.to_pool, r.value()}] = Origin{request.from_pool, request.origin_action};
     if (origin) origin->loop().post([accepted, r] { accepted(r); });
   });
 }

@@ -63,10 +63,10 @@ void run(int n, int iterations) {
     task.entries.push_back(std::move(e));
   }
   pool.pause();
-  if (!engine::ok(pool.add_task(std::move(task)))) return;
+  if (!pool.add_task(std::move(task)).ok()) return;
   for (int i = 0; i < std::min(n, 10); ++i) {
     a.location = {coord(rng), coord(rng), 0.0};
-    pool.add_action(a, prio(rng));
+    if (!pool.add_action(a, prio(rng)).ok()) return;
   }
   pool.resume();  // the pool is busy with the first choice from here on (its reservation never ends)
   pool.select_now();

@@ -86,11 +86,11 @@ struct PoolFixture {
   engine::ActionPool* operator->() { return pool.get(); }
   proto::Id add(proto::Action a, double priority) {
     auto r = pool->add_action(std::move(a), priority);
-    return engine::value(r);
+    return r.value();
   }
   proto::Id add_task(proto::Task t, const engine::TaskStart& s = {}) {
     auto r = pool->add_task(std::move(t), s);
-    return engine::value(r);
+    return r.value();
   }
   engine::ActionStatus status(proto::Id action) { return pool->action(action)->status; }
   bool present(proto::Id action) { return pool->action(action).has_value(); }

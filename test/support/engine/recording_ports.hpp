@@ -69,12 +69,12 @@ class RecordingElPort final : public engine::ElPort {
       held.push_back(std::move(done));
       return;
     }
-    loop_.call_after(ack_delay_, [done] { done(std::nullopt); });
+    loop_.call_after(ack_delay_, [done] { done(proto::Status{}); });
   }
   void release() {
     auto h = std::move(held);
     held.clear();
-    for (auto& d : h) d(std::nullopt);
+    for (auto& d : h) d(proto::Status{});
   }
   int starts(int el) const { return count(engine::ElCommand::Kind::Start, el); }
   int stops(int el) const { return count(engine::ElCommand::Kind::Stop, el); }

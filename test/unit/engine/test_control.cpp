@@ -35,13 +35,13 @@ TEST_CASE("pause Task: aborts its running Action; its Actions, also EL-added one
   f.loop.run_until(1.0);
   const auto a = f.pool->task(task)->actions.at(0);
   REQUIRE(f.status(a) == ActionStatus::Running);
-  REQUIRE(!f.pool->pause_task(task));
+  REQUIRE(f.pool->pause_task(task).ok());
   f.loop.run_until(1.0);
   CHECK(f.runner.records[0].aborts == 1);
   CHECK(f.status(a) == ActionStatus::Waiting);
   CHECK(f.pool->task(task)->status == TaskStatus::Paused);
   // an EL of the Task adds an Action while the Task is paused: it is skipped too
-  REQUIRE(engine::ok(f.pool->add_action_to_task(task, make_action("el-added", {0, 0}, 1.0), 9.0)));
+  REQUIRE(f.pool->add_action_to_task(task, make_action("el-added", {0, 0}, 1.0), 9.0).ok());
   f.loop.run_until(50);
   CHECK(!f.present(other));  // the other Task was not held up
   CHECK(f.present(a));
@@ -49,7 +49,7 @@ TEST_CASE("pause Task: aborts its running Action; its Actions, also EL-added one
     if (e.kind == EventKind::Selected)
       for (const auto& T : e.candidates)
         if (e.time > 1.0) CHECK(T.task != task);
-  REQUIRE(!f.pool->resume_task(task));
+  REQUIRE(f.pool->resume_task(task).ok());
   f.loop.run_until(100);
   CHECK(f.pool->task(task)->status == TaskStatus::Completed);
   CHECK(f.events.completed() == std::vector<std::string>{"other", "el-added", "A"});
@@ -66,7 +66,7 @@ TEST_CASE("pause Task keeps the Task's ELs running (EL port shows no stop)") {
   const auto task = f.add_task(t);
   f.loop.run_until(2.5);  // A done at 1, B running
   REQUIRE(f.els.running.count({task, 8}) == 1);
-  REQUIRE(!f.pool->pause_task(task));
+  REQUIRE(f.pool->pause_task(task).ok());
   f.loop.run_until(10);
   CHECK(f.els.running.count({task, 8}) == 1);
   CHECK(f.els.stops(8) == 0);
@@ -81,7 +81,7 @@ TEST_CASE("removing a Task mid-aPlan calls the aPlan's interruption routine and 
   f.loop.run_until(1.0);
   REQUIRE(f.runner.records.size() == 1);
   REQUIRE(f.els.running.count({task, 4}) == 1);
-  REQUIRE(!f.pool->remove_task(task));
+  REQUIRE(f.pool->remove_task(task).ok());
   f.loop.run_until(1.0);
   CHECK(f.runner.records[0].aborts == 1);
   CHECK(f.els.running.empty());
@@ -90,8 +90,8 @@ TEST_CASE("removing a Task mid-aPlan calls the aPlan's interruption routine and 
   CHECK(f.pool->size() == 0);
   f.loop.run_until(100);
   CHECK(f.runner.records.size() == 1);  // B never ran
-  CHECK(f.pool->remove_task(task).has_value());  // a second removal names the problem
-  CHECK(f.pool->remove_task(task)->message.find("no Task") != std::string::npos);
+  CHECK(!f.pool->remove_task(task).ok());  // a second removal names the problem
+  CHECK(f.pool->remove_task(task).error().message.find("no Task") != std::string::npos);
 }
 
 TEST_CASE("pool pause: the running aPlan gets pause, not abort; resume continues it") {
@@ -136,7 +136,7 @@ TEST_CASE("removing the running Action while the pool is paused: the pool waits 
   const auto b = f.add(make_action("B", {0, 0}, 1.0), 0.0);
   f.loop.run_until(1.0);
   f.pool->pause();
-  REQUIRE(!f.pool->remove_action(a));
+  REQUIRE(f.pool->remove_action(a).ok());
   f.loop.run_until(20);
   CHECK(!f.present(a));
   CHECK(f.runner.records[0].aborts == 1);
@@ -159,8 +159,8 @@ TEST_CASE("robot pause pauses every pool") {
   engine::ActionPool pb(cb, loop, base, runner, stats, nullptr, &net), pp(cp, loop, ptu, runner, stats, nullptr, &net);
   net.attach(pb);
   net.attach(pp);
-  pb.add_action(make_action("drive", {0, 0}, 5.0), 1.0);
-  pp.add_action(make_action("look", {0, 0}, 5.0), 1.0);
+  REQUIRE(pb.add_action(make_action("drive", {0, 0}, 5.0), 1.0).ok());
+  REQUIRE(pp.add_action(make_action("look", {0, 0}, 5.0), 1.0).ok());
   loop.run_until(1.0);
   net.pause_robot();
   CHECK(pb.paused());
@@ -208,7 +208,7 @@ TEST_CASE("recoverable error: the Task is paused with its error until resumed") 
   CHECK(f.runner.records.size() == 2);  // A once (paused after), other ran
   CHECK(!f.present(other));
   CHECK(f.events.count(EventKind::Failed) == 0);
-  REQUIRE(!f.pool->resume_task(task));
+  REQUIRE(f.pool->resume_task(task).ok());
   CHECK(!f.pool->task(task)->error);
   f.loop.run_until(51.5);
   CHECK(f.runner.records.size() == 3);  // runs again after resume
@@ -224,34 +224,35 @@ TEST_CASE("EL response commands are applied to the engine") {
 
   auto sp = response("setPriority");
   sp.priority = 3.0;
-  CHECK(!f.pool->apply_response(sp, ctx));
+  CHECK(f.pool->apply_response(sp, ctx).ok());
   CHECK(f.pool->task(task)->priority == doctest::Approx(3.0));
 
-  CHECK(!f.pool->apply_response(response("restartAction"), ctx));
+  CHECK(f.pool->apply_response(response("restartAction"), ctx).ok());
   f.loop.run_until(1.0);
   CHECK(f.events.count(EventKind::Interrupted, a) == 1);
   CHECK(f.runner.records.size() == 2);  // restarted from its reservation (zero travel here)
 
-  CHECK(!f.pool->apply_response(response("pauseTask"), ctx));
+  CHECK(f.pool->apply_response(response("pauseTask"), ctx).ok());
   CHECK(f.pool->task(task)->status == TaskStatus::Paused);
-  CHECK(!f.pool->apply_response(response("resumeTask"), ctx));
+  CHECK(f.pool->apply_response(response("resumeTask"), ctx).ok());
   CHECK(f.pool->task(task)->status == TaskStatus::Active);
 
   auto rm = response("removeEL");
   rm.el_id = 2;
-  CHECK(!f.pool->apply_response(rm, ctx));
+  CHECK(f.pool->apply_response(rm, ctx).ok());
   CHECK(f.els.stops(2) == 1);
 
   auto bad = response("launchRocket");
   auto s = f.pool->apply_response(bad, ctx);
-  REQUIRE(s);
-  CHECK(s->message.find("unknown command") != std::string::npos);
+  REQUIRE(!s.ok());
+  CHECK(s.error().message.find("unknown command") != std::string::npos);
+  CHECK(s.error().code == proto::ErrorCode::InvalidArgument);
   auto wrong_pool = response("removeTask");
   wrong_pool.pool = "ptu";
-  REQUIRE(f.pool->apply_response(wrong_pool, ctx));
+  REQUIRE(!f.pool->apply_response(wrong_pool, ctx).ok());
   CHECK(f.pool->task(task)->status == TaskStatus::Active);  // changed nothing
 
-  CHECK(!f.pool->apply_response(response("removeAction"), ctx));
+  CHECK(f.pool->apply_response(response("removeAction"), ctx).ok());
   f.loop.run_until(2.0);
   CHECK(!f.present(a));
   CHECK(f.pool->task(task)->status == TaskStatus::Completed);  // its only Action was removed
@@ -262,7 +263,7 @@ TEST_CASE("EL response: removeTask and an EL error that pauses its Task") {
   const auto t1 = f.add_task(make_task("T1", 1.0, {entry(make_action("A", {0, 0}, 10.0), 0)}));
   const auto t2 = f.add_task(make_task("T2", 0.5, {entry(make_action("B", {0, 0}, 10.0), 0)}));
   f.loop.run_until(1.0);
-  CHECK(!f.pool->apply_response(response("removeTask"), {t1, 0, 1}));
+  CHECK(f.pool->apply_response(response("removeTask"), {t1, 0, 1}).ok());
   CHECK(f.pool->task(t1)->status == TaskStatus::Removed);
   f.pool->report_el_error({t2, 0, 1}, proto::Error{"camera unplugged", proto::Severity::Recoverable, "EL 1"});
   CHECK(f.pool->task(t2)->status == TaskStatus::Paused);
@@ -271,10 +272,16 @@ TEST_CASE("EL response: removeTask and an EL error that pauses its Task") {
 
 TEST_CASE("unknown ids give errors that name them and change nothing") {
   PoolFixture f;
-  CHECK(f.pool->remove_action(77)->message.find("77") != std::string::npos);
-  CHECK(f.pool->pause_task(12)->message.find("12") != std::string::npos);
-  CHECK(f.pool->set_priority(12, 1.0).has_value());
-  CHECK(!engine::ok(f.pool->add_action_to_task(5, make_action("x", {0, 0}))));
+  const auto no_action = f.pool->remove_action(77);
+  REQUIRE(!no_action.ok());
+  CHECK(no_action.error().message.find("77") != std::string::npos);
+  CHECK(no_action.error().code == proto::ErrorCode::NotFound);
+  const auto no_task = f.pool->pause_task(12);
+  REQUIRE(!no_task.ok());
+  CHECK(no_task.error().message.find("12") != std::string::npos);
+  CHECK(no_task.error().code == proto::ErrorCode::NotFound);
+  CHECK(!f.pool->set_priority(12, 1.0).ok());
+  CHECK(!f.pool->add_action_to_task(5, make_action("x", {0, 0})).ok());
   CHECK(f.pool->tasks().empty());
   CHECK(f.pool->actions().empty());
 }

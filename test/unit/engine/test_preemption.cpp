@@ -136,7 +136,7 @@ TEST_CASE("abort stage: in the window after the aPlan it is not aborted and ELfi
   f.loop.run_until(1.01);  // aPlan done at 1.0, ELfinal waits for its acknowledgement
   REQUIRE(f.status(a) == ActionStatus::ElFinal);
   const auto urgent = f.add(make_action("urgent", {0, 0}, 1.0), 5.0);
-  CHECK(!f.pool->remove_action(a));  // even removing it does not abort it now
+  CHECK(f.pool->remove_action(a).ok());  // even removing it does not abort it now
   f.loop.run_until(1.02);
   CHECK(f.status(a) == ActionStatus::ElFinal);
   CHECK(f.status(urgent) == ActionStatus::Waiting);

@@ -56,11 +56,11 @@ TEST_CASE("unmonitored: sent and forgotten; the Task continues; removing the Tas
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 10.0), 0, proto::RemoteKind::Unmonitored),
                                 wall_entry(1), entry(make_action("drive", {0, 0}, 1.0), 2), wall_entry(3),
                                 entry(make_action("drive2", {0, 0}, 20.0), 4)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(2.0);
   CHECK(p.ptu->size() == 1);  // it is there ...
   CHECK(p.completed_at(p.base_ev, "drive") == doctest::Approx(1.0));  // ... and the Task went on at once
-  REQUIRE(!p.base->remove_task(task));
+  REQUIRE(p.base->remove_task(task).ok());
   p.loop.run_until(3.0);
   CHECK(p.ptu->size() == 1);  // stays in the remote pool
   p.loop.run_until(20);
@@ -71,12 +71,12 @@ TEST_CASE("monitored: a placeholder holds the Task at the wall until the remote 
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 5.0), 0, proto::RemoteKind::Monitored),
                                 wall_entry(1), entry(make_action("drive", {0, 0}, 1.0), 2)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(1.0);
   const auto ph = p.base->task(task)->actions.at(0);
   CHECK(p.base->action(ph)->status == ActionStatus::RemotePending);
   CHECK(!p.base->running());  // the base is free meanwhile
-  const auto other = engine::value(p.base->add_action(make_action("other", {0, 0}, 1.0), 0.0));
+  const auto other = p.base->add_action(make_action("other", {0, 0}, 1.0), 0.0).value();
   p.loop.run_until(100);
   CHECK(!p.base->action(other));
   const double look_done = p.completed_at(p.ptu_ev, "look");
@@ -88,11 +88,11 @@ TEST_CASE("monitored: a placeholder holds the Task at the wall until the remote 
 TEST_CASE("monitored: removing the placeholder removes the remote Action") {
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 5.0), 0, proto::RemoteKind::Monitored)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(1.0);
   REQUIRE(p.ptu->size() == 1);
   const auto ph = p.base->task(task)->actions.at(0);
-  REQUIRE(!p.base->remove_action(ph));
+  REQUIRE(p.base->remove_action(ph).ok());
   p.loop.run_until(1.0);
   CHECK(p.ptu->size() == 0);
   CHECK(p.ptu_ev.count(EventKind::Interrupted) == 1);  // it was running there: aborted by stage
@@ -103,9 +103,9 @@ TEST_CASE("monitored: removing the placeholder removes the remote Action") {
 TEST_CASE("monitored: interrupted in the remote pool it is treated like any Action there") {
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 5.0), 0, proto::RemoteKind::Monitored)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(1.0);
-  p.ptu->add_action(make_action("urgent look", {0, 0}, 2.0), 9.0);
+  REQUIRE(p.ptu->add_action(make_action("urgent look", {0, 0}, 2.0), 9.0).ok());
   p.loop.run_until(100);
   CHECK(p.ptu_ev.completed() == std::vector<std::string>{"urgent look", "look"});
   CHECK(p.base->task(task)->status == TaskStatus::Completed);
@@ -115,8 +115,8 @@ TEST_CASE("monitored: interrupted in the remote pool it is treated like any Acti
 TEST_CASE("mutual: the original keeps its resource until the remote Action has finished") {
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("point camera", {0, 0}, 5.0), 0, proto::RemoteKind::Mutual)});
-  const auto task = engine::value(p.base->add_task(t));
-  const auto other = engine::value(p.base->add_action(make_action("elsewhere", {3, 0}, 1.0), 0.5));
+  const auto task = p.base->add_task(t).value();
+  const auto other = p.base->add_action(make_action("elsewhere", {3, 0}, 1.0), 0.5).value();
   p.loop.run_until(2.0);
   const auto orig = p.base->task(task)->actions.at(0);
   REQUIRE(p.base->running());
@@ -132,10 +132,10 @@ TEST_CASE("mutual: the original keeps its resource until the remote Action has f
 TEST_CASE("mutual: if the remote one is interrupted, the original is restarted") {
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("point camera", {0, 0}, 5.0), 0, proto::RemoteKind::Mutual)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(2.0);
   const auto orig = p.base->task(task)->actions.at(0);
-  p.ptu->add_action(make_action("urgent look", {0, 0}, 1.0), 9.0);
+  REQUIRE(p.ptu->add_action(make_action("urgent look", {0, 0}, 1.0), 9.0).ok());
   p.loop.run_until(2.0);
   CHECK(p.base_ev.count(EventKind::Interrupted, orig) == 1);
   p.loop.run_until(100);
@@ -147,10 +147,10 @@ TEST_CASE("mutual: if the remote one is interrupted, the original is restarted")
 TEST_CASE("mutual: removing the original removes the remote one") {
   TwoPools p;
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("point camera", {0, 0}, 5.0), 0, proto::RemoteKind::Mutual)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(2.0);
   REQUIRE(p.ptu->size() == 1);
-  REQUIRE(!p.base->remove_task(task));
+  REQUIRE(p.base->remove_task(task).ok());
   p.loop.run_until(2.0);
   CHECK(p.ptu->size() == 0);
   p.loop.run_until(100);
@@ -161,8 +161,8 @@ TEST_CASE("remote send to a pool that is down fails the sending Action; other Ta
   TwoPools p(0);
   p.net.set_down("ptu", true);
   auto t = make_task("needs ptu", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 5.0), 0, proto::RemoteKind::Monitored)});
-  const auto task = engine::value(p.base->add_task(t));
-  const auto other = engine::value(p.base->add_task(make_task("base only", 0.5, {entry(make_action("drive", {1, 0}, 1.0), 0)})));
+  const auto task = p.base->add_task(t).value();
+  const auto other = p.base->add_task(make_task("base only", 0.5, {entry(make_action("drive", {1, 0}, 1.0), 0)})).value();
   const bool settled = p.loop.run_until_true([&] { return p.base->task(task)->status == TaskStatus::Failed; }, 10.0);
   CHECK(settled);
   CHECK(p.loop.now() < 0.1);  // answered at once, no hang
@@ -177,7 +177,7 @@ TEST_CASE("remote Action failing in the remote pool fails the original") {
   auto a = make_action("look", {0, 0}, 1.0);
   auto t = make_task("t", 1.0, {TwoPools::remote(a, 0, proto::RemoteKind::Monitored)});
   t.parameters.push_back({"fail", proto::ValueType::String, "fatal", "", 0});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(100);
   CHECK(p.base->task(task)->status == TaskStatus::Failed);
   CHECK(p.base->task(task)->error->message == "scripted fatal error");
@@ -187,7 +187,7 @@ TEST_CASE("a remote pool that goes down while running a monitored Action fails i
   TwoPools p(0);
   auto t = make_task("t", 1.0, {TwoPools::remote(make_action("look", {0, 0}, 50.0), 0, proto::RemoteKind::Monitored),
                                 wall_entry(1), entry(make_action("drive", {0, 0}, 1.0), 2)});
-  const auto task = engine::value(p.base->add_task(t));
+  const auto task = p.base->add_task(t).value();
   p.loop.run_until(5.0);
   REQUIRE(p.base->task(task)->status == TaskStatus::Active);
   p.net.set_down("ptu", true);
@@ -218,7 +218,7 @@ TEST_CASE("mutual Actions chain across several pools: each holds its resource un
   auto grasp = make_action("grasp", {0, 0}, 5.0);
   grasp.pool = "arm";  // the Action sent to the ptu names the next pool of the chain
   auto t = make_task("t", 1.0, {TwoPools::remote(grasp, 0, proto::RemoteKind::Mutual)});
-  const auto task = engine::value(base.add_task(t));
+  const auto task = base.add_task(t).value();
   loop.run_until(2.0);
   REQUIRE(base.running());
   REQUIRE(ptu.running());
@@ -238,10 +238,10 @@ TEST_CASE("mutual Actions chain across several pools: each holds its resource un
   CHECK(arm_done == doctest::Approx(5.0));
   CHECK(base_done >= arm_done);
   // removing the original removes the whole chain
-  const auto t2 = engine::value(base.add_task(t));
+  const auto t2 = base.add_task(t).value();
   loop.run_until(102);
   REQUIRE(arm.size() == 1);
-  REQUIRE(!base.remove_task(t2));
+  REQUIRE(base.remove_task(t2).ok());
   loop.run_until(102.1);
   CHECK(ptu.size() == 0);
   CHECK(arm.size() == 0);

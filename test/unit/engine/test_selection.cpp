@@ -162,7 +162,7 @@ double starved_completion(double aging_rate) {
   PoolFixture f(cfg);
   const auto low = f.add(make_action("low", {0, 0}, 2.0), 0.0);
   for (int i = 0; i < 60; ++i)
-    f.loop.call_at(i, [&f, i] { f.pool->add_action(make_action("high" + std::to_string(i), {0, 0}, 2.0), 1.0); });
+    f.loop.call_at(i, [&f, i] { CHECK(f.pool->add_action(make_action("high" + std::to_string(i), {0, 0}, 2.0), 1.0).ok()); });
   double done = -1;
   f.loop.run_until_true([&] {
     if (!f.present(low) && done < 0) done = f.loop.now();
@@ -206,7 +206,7 @@ TEST_CASE("placeholder Actions are never selected") {
   const auto task = f.add_task(make_task("T", 5.0, {}));  // empty tPlan: completes at once
   CHECK(f.pool->task(task)->status == engine::TaskStatus::Completed);
   const auto t2 = f.add_task(make_task("hold", 5.0, {entry(make_action("work", {1, 0}, 1.0), 0)}));
-  const auto ph = engine::value(f.pool->add_placeholder(t2, "waiting for remote"));
+  const auto ph = f.pool->add_placeholder(t2, "waiting for remote").value();
   const auto low = f.add(make_action("low", {1, 0}, 1.0), 0.0);
   f.loop.run_until(100);
   CHECK(f.status(ph) == engine::ActionStatus::Placeholder);
@@ -217,7 +217,7 @@ TEST_CASE("placeholder Actions are never selected") {
     }
   CHECK(!f.present(low));  // the rest ran
   CHECK(f.pool->task(t2)->status == engine::TaskStatus::Active);  // held by the placeholder
-  CHECK(!f.pool->remove_action(ph));
+  CHECK(f.pool->remove_action(ph).ok());
   f.loop.run_until(101);
   CHECK(f.pool->task(t2)->status == engine::TaskStatus::Completed);
 }
@@ -262,9 +262,9 @@ TEST_CASE("object targets are resolved by the resource; objectID=1 needs no rese
   auto ghost = make_action("ghost", {}, 1.0);
   ghost.object_id = 99;
   pool.pause();
-  const auto s = engine::value(pool.add_action(self, 0.0));
-  const auto o = engine::value(pool.add_action(obj, 1.0));
-  const auto g = engine::value(pool.add_action(ghost, 5.0));
+  const auto s = pool.add_action(self, 0.0).value();
+  const auto o = pool.add_action(obj, 1.0).value();
+  const auto g = pool.add_action(ghost, 5.0).value();
   pool.resume();
   loop.run_until(0.0);
   const auto* sel = obs.last(EventKind::Selected);

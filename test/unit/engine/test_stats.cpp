@@ -26,7 +26,7 @@ TEST_CASE("the learned mean converges to the observed aPlan times, from the XML 
   s.parameters["duration"] = proto::Value(4.0);  // it really takes 4 s
   auto t = make_task("m", 1.0, {entry(a, 0)});
   for (int i = 0; i < 30; ++i) {
-    f.pool->add_task(t, s);
+    REQUIRE(f.pool->add_task(t, s).ok());
     f.loop.run_until(f.loop.now() + 10);
   }
   auto st = f.pool->plan_stats("Measure");
@@ -37,7 +37,7 @@ TEST_CASE("the learned mean converges to the observed aPlan times, from the XML 
   // written through to the store (the PostgreSQL store implements the same interface)
   CHECK(f.stats.plan_time("Measure")->mean == doctest::Approx(st->mean));
   // and it is what selection uses as t_p
-  f.pool->add_task(t, s);
+  REQUIRE(f.pool->add_task(t, s).ok());
   f.loop.run_until(f.loop.now());
   CHECK(f.events.last(engine::EventKind::Selected)->chosen->t_p == doctest::Approx(st->mean));
 }
@@ -54,7 +54,7 @@ TEST_CASE("t_ave follows the resource's reservation times; stored statistics are
     cfg.reservation_lambda = 0.5;
     engine::ActionPool pool(cfg, loop, res, runner, store);
     CHECK(pool.t_ave() == doctest::Approx(5.0));
-    pool.add_action(make_action("go", {2, 0}, 1.0), 1.0);  // reservation takes 2 s
+    REQUIRE(pool.add_action(make_action("go", {2, 0}, 1.0), 1.0).ok());  // reservation takes 2 s
     loop.run_until(10);
     CHECK(pool.t_ave() == doctest::Approx(3.5));
     CHECK(store.reservation_time("base")->mean == doctest::Approx(3.5));
@@ -62,7 +62,7 @@ TEST_CASE("t_ave follows the resource's reservation times; stored statistics are
     known.source_file = "tasks/actions/Known.xml";
     RecordingObserver obs;
     pool.add_observer(&obs);
-    pool.add_action(known, 1.0);
+    REQUIRE(pool.add_action(known, 1.0).ok());
     loop.run_until(10);
     CHECK(obs.last(engine::EventKind::Selected)->chosen->t_p == doctest::Approx(7.0));
     CHECK(obs.last(engine::EventKind::Selected)->chosen->v_p == doctest::Approx(1.0));

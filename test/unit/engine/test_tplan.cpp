@@ -78,7 +78,7 @@ TEST_CASE("permanent Task stays with its ELs after its Actions; EL-added Actions
   CHECK(f.pool->task(id)->status == TaskStatus::Idle);
   CHECK(f.els.running.count({id, 3}) == 1);
   CHECK(f.els.stops(3) == 0);
-  REQUIRE(engine::ok(f.pool->add_action_to_task(id, make_action("later", {1, 0}))));
+  REQUIRE(f.pool->add_action_to_task(id, make_action("later", {1, 0})).ok());
   f.loop.run_until(200);
   CHECK(f.events.completed() == std::vector<std::string>{"A", "later"});
   CHECK(f.pool->task(id)->status == TaskStatus::Idle);
@@ -135,7 +135,7 @@ TEST_CASE("a Target or parameter named objectID retargets the Action to that wor
   engine::ActionPool pool(PoolFixture::default_config(), loop, res, runner, stats);
   auto t = make_task("target", 1.0, {entry(make_action("Visit", {5, 5}), 0)});
   t.targets.push_back({9, "objectID", "the thing to visit", 0});
-  REQUIRE(engine::ok(pool.add_task(t)));
+  REQUIRE(pool.add_task(t).ok());
   loop.run_until(100);
   REQUIRE(res.calls.reserve_objects.size() == 1);
   CHECK(res.calls.reserve_objects[0] == std::optional<proto::Id>(9));
@@ -181,7 +181,7 @@ TEST_CASE("a Task with an unresolved entry is refused and changes nothing") {
   e.line = 7;
   t.entries.push_back(e);
   auto r = f.pool->add_task(t);
-  REQUIRE(!engine::ok(r));
-  CHECK(engine::error(r).message.find("Missing.xml") != std::string::npos);
+  REQUIRE(!r.ok());
+  CHECK(r.error().message.find("Missing.xml") != std::string::npos);
   CHECK(f.pool->tasks().empty());
 }

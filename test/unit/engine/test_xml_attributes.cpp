@@ -86,8 +86,8 @@ TEST_CASE("objectID: a world-model object is the target; objectID=1 needs no res
   ScriptedPlanRunner runner(loop);
   engine::InMemoryStatsStore stats;
   engine::ActionPool pool(PoolFixture::default_config(), loop, res, runner, stats);
-  pool.add_action(action_xml(R"(name="Obj" objectID="12" lambda="0.1" time="1, 0")"), 1.0);
-  pool.add_action(action_xml(R"(name="Self" objectID="1" lambda="0.1" time="1, 0")"), 0.5);
+  REQUIRE(pool.add_action(action_xml(R"(name="Obj" objectID="12" lambda="0.1" time="1, 0")"), 1.0).ok());
+  REQUIRE(pool.add_action(action_xml(R"(name="Self" objectID="1" lambda="0.1" time="1, 0")"), 0.5).ok());
   loop.run_until(100);
   REQUIRE(res.calls.reserve_objects.size() == 1);
   CHECK(res.calls.reserve_objects[0] == std::optional<proto::Id>(12));
@@ -182,13 +182,14 @@ TEST_CASE("the shipped demo Tasks load by name through the library") {
   cfg.library = proto::Library::shipped(ACTIONPOOL_SOURCE_DIR);
   PoolFixture f(cfg);
   auto r = f.pool->add_task_file("fetchDrink");
-  REQUIRE(engine::ok(r));
-  CHECK(f.pool->task(engine::value(r))->actions.size() == 2);  // water ∨ coffee
+  REQUIRE(r.ok());
+  CHECK(f.pool->task(r.value())->actions.size() == 2);  // water ∨ coffee
   auto missing = f.pool->add_task_file("noSuchTask");
-  REQUIRE(!engine::ok(missing));
-  CHECK(engine::error(missing).message.find("noSuchTask.xml") != std::string::npos);
+  REQUIRE(!missing.ok());
+  CHECK(missing.error().message.find("noSuchTask.xml") != std::string::npos);
+  CHECK(missing.error().code == proto::ErrorCode::NotFound);
   auto traversal = f.pool->add_task_file("../../etc/passwd");
-  CHECK(!engine::ok(traversal));
+  CHECK(!traversal.ok());
 }
 
 TEST_CASE("EL responses that name files: addAction, addTask and addEL load them from the library") {
@@ -205,7 +206,7 @@ TEST_CASE("EL responses that name files: addAction, addTask and addEL load them 
   add_action.filename = "Sleep.xml";
   add_action.pool = "PS";
   add_action.priority = 5.0;
-  REQUIRE(!f.pool->apply_response(add_action, ctx));
+  REQUIRE(f.pool->apply_response(add_action, ctx).ok());
   const auto info = f.pool->task(task);
   REQUIRE(info->actions.size() == 2);  // added to the EL's Task
   f.loop.run_until(1.0);
@@ -214,22 +215,23 @@ TEST_CASE("EL responses that name files: addAction, addTask and addEL load them 
   proto::Response add_task;
   add_task.command = "addTask";
   add_task.filename = "fetchDrink.xml";
-  REQUIRE(!f.pool->apply_response(add_task, ctx));
+  REQUIRE(f.pool->apply_response(add_task, ctx).ok());
   CHECK(f.pool->tasks().size() == 2);
 
   proto::Response add_el;
   add_el.command = "addEL";
   add_el.filename = "ELtest.xml";
   add_el.el_id = 7;
-  REQUIRE(!f.pool->apply_response(add_el, ctx));
+  REQUIRE(f.pool->apply_response(add_el, ctx).ok());
   CHECK(f.els.running.count({task, 7}) == 1);
   CHECK(f.pool->task(task)->els == std::vector<int>{7});
 
   proto::Response bad = add_action;
   bad.filename = "NoSuch.xml";
   auto s = f.pool->apply_response(bad, ctx);
-  REQUIRE(s);
-  CHECK(s->message.find("NoSuch.xml") != std::string::npos);
-  REQUIRE(!f.pool->remove_task(task));
+  REQUIRE(!s.ok());
+  CHECK(s.error().message.find("NoSuch.xml") != std::string::npos);
+  CHECK(s.error().code == proto::ErrorCode::NotFound);
+  REQUIRE(f.pool->remove_task(task).ok());
   CHECK(f.els.running.count({task, 7}) == 0);  // the Task's ELs go with it
 }

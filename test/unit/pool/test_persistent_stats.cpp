@@ -33,7 +33,7 @@ TEST_CASE("learned statistics written by one pool are the start values of the ne
     engine::TaskStart s;
     s.parameters["duration"] = proto::Value(4.0);
     for (int i = 0; i < 8; ++i) {
-      p.add_task(make_task("m", 1.0, {entry(measure(), 0)}), s);
+      REQUIRE(p.add_task(make_task("m", 1.0, {entry(measure(), 0)}), s).ok());
       loop.run_until(loop.now() + 30);
     }
     auto st = p.plan_stats("Measure.xml");  // keyed by the Action file name
@@ -59,7 +59,7 @@ TEST_CASE("learned statistics written by one pool are the start values of the ne
   engine::ActionPool again(PoolFixture::default_config(), loop, res, runner, *store);
   again.add_observer(&obs);
   CHECK(again.t_ave() == doctest::Approx(learned_tave));
-  again.add_action(measure(), 1.0);
+  REQUIRE(again.add_action(measure(), 1.0).ok());
   loop.run_until(loop.now());
   auto sel = obs.last(engine::EventKind::Selected);
   REQUIRE(sel);

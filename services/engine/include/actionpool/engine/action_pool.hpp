@@ -18,12 +18,12 @@
 #include "actionpool/engine/plan_runner.hpp"
 #include "actionpool/engine/pool_event.hpp"
 #include "actionpool/engine/remote_port.hpp"
-#include "actionpool/engine/result.hpp"
 #include "actionpool/engine/selection_policy.hpp"
 #include "actionpool/engine/stats_store.hpp"
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/resource.hpp"
 #include "actionpool/proto/model.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/xml.hpp"
 
 namespace actionpool::engine {
@@ -120,22 +120,22 @@ class ActionPool {
 
   // ---- control (SPEC §1.6) ----
   // The Task's entries must be resolved (TaskEntry::action set), as proto::resolve does.
-  Result<Id> add_task(proto::Task task, const TaskStart& start = {});
+  proto::Result<Id> add_task(proto::Task task, const TaskStart& start = {});
   // Load <name> (".xml" optional) from the library's task folders, resolve it and add it.
-  Result<Id> add_task_file(const std::string& name, const TaskStart& start = {});
+  proto::Result<Id> add_task_file(const std::string& name, const TaskStart& start = {});
   // A single Action: a one-Action placeholder Task is created for it (thesis §5.7.1).
-  Result<Id> add_action(proto::Action action, std::optional<double> priority = {},
+  proto::Result<Id> add_action(proto::Action action, std::optional<double> priority = {},
                         proto::ValueMap parameters = {});
   // An Action added to an existing Task outside its tPlan (an EL's addAction).
-  Result<Id> add_action_to_task(Id task, proto::Action action, std::optional<double> priority = {});
+  proto::Result<Id> add_action_to_task(Id task, proto::Action action, std::optional<double> priority = {});
   // A placeholder Action in a Task: never selected; holds the Task until removed.
-  Result<Id> add_placeholder(Id task, std::string name);
-  Status remove_task(Id task);
-  Status remove_action(Id action);
-  Status restart_action(Id action);   // undo it (if running) and put it back, unchanged
-  Status pause_task(Id task);
-  Status resume_task(Id task);        // also clears a recoverable error
-  Status set_priority(Id task, double priority);
+  proto::Result<Id> add_placeholder(Id task, std::string name);
+  proto::Status remove_task(Id task);
+  proto::Status remove_action(Id action);
+  proto::Status restart_action(Id action);   // undo it (if running) and put it back, unchanged
+  proto::Status pause_task(Id task);
+  proto::Status resume_task(Id task);        // also clears a recoverable error
+  proto::Status set_priority(Id task, double priority);
   void pause();                       // the running aPlan / reservation is paused, not aborted
   void resume();
   bool paused() const { return paused_; }
@@ -145,12 +145,12 @@ class ActionPool {
   // ---- Event Listeners ----
   // Apply one command of a triggered EL's response (addAction, removeAction, restartAction,
   // addTask, removeTask, pauseTask, resumeTask, addEL, removeEL, setPriority).
-  Status apply_response(const proto::Response& response, const ElContext& from);
+  proto::Status apply_response(const proto::Response& response, const ElContext& from);
   // An error an EL reports: recoverable pauses the EL's Task, fatal fails it.
   void report_el_error(const ElContext& from, proto::Error error);
 
   // ---- remote Actions, inbound (called by a RemotePort implementation on this pool's loop) ----
-  Result<Id> accept_remote(const RemoteRequest& request);
+  proto::Result<Id> accept_remote(const RemoteRequest& request);
   void remote_remove(Id action);
   void remote_notice(const RemoteNotice& notice);
 
@@ -196,11 +196,11 @@ class ActionPool {
   enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
 
   // tasks and tPlan
-  Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
+  proto::Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
   void add_next_sets(TaskState& task);
   void after_action_gone(TaskState& task);
   void finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error = {});
-  Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
+  proto::Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
                            const proto::TaskEntry* entry, int set_gen, std::optional<double> priority);
   void erase_action(Id action, EventKind why, const std::string& detail = {});
   PoolAction* find(Id action);

@@ -8,8 +8,8 @@
 #include <optional>
 #include <string>
 
-#include "actionpool/engine/result.hpp"
 #include "actionpool/proto/model.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::engine {
 
@@ -26,7 +26,7 @@ struct ElCommand {
 };
 
 // Called exactly once, on the pool's EventLoop, when the listener has applied the command.
-using ElDone = std::function<void(Status)>;
+using ElDone = std::function<void(proto::Status)>;
 
 class ElPort {
  public:

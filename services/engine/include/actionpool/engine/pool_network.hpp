@@ -25,7 +25,7 @@ class PoolNetwork final : public RemotePort {
   void pause_robot();   // pause every pool (SPEC §1.6)
   void resume_robot();
 
-  void send(const RemoteRequest& request, std::function<void(Result<Id>)> accepted) override;
+  void send(const RemoteRequest& request, std::function<void(proto::Result<Id>)> accepted) override;
   void remove(const std::string& pool, Id remote_action) override;
   void notify(const RemoteNotice& notice) override;
 

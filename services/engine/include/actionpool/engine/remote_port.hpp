@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "actionpool/engine/result.hpp"
 #include "actionpool/proto/model.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/value.hpp"
 
 namespace actionpool::engine {
@@ -40,7 +40,7 @@ class RemotePort {
   virtual ~RemotePort() = default;
   // accepted is called once on the sender's loop: the Action id in the remote pool, or an error
   // (unknown pool, pool down, rejected) — never a hang.
-  virtual void send(const RemoteRequest& request, std::function<void(Result<Id>)> accepted) = 0;
+  virtual void send(const RemoteRequest& request, std::function<void(proto::Result<Id>)> accepted) = 0;
   // Remove a previously sent Action from its pool (monitored placeholder or mutual original gone).
   virtual void remove(const std::string& pool, Id remote_action) = 0;
   virtual void notify(const RemoteNotice& notice) = 0;
