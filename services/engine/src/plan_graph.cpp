@@ -281,11 +281,11 @@ class Compiler {
       return;
     }
     auto found = worktasks_->find(node.name);
-    if (auto* e = std::get_if<proto::Error>(&found)) {
-      error(source, node_ref(n) + ": " + e->message + at_line(node.line), e->severity);
+    if (!found.ok()) {
+      error(source, node_ref(n) + ": " + found.error().message + at_line(node.line), found.error().severity);
       return;
     }
-    const auto& sub_plan = std::get<std::shared_ptr<const proto::Plan>>(found);
+    const auto& sub_plan = found.value();
     if (!sub_plan) {
       error(source, node_ref(n) + ": workTask " + node.name + " not found" + at_line(node.line));
       return;

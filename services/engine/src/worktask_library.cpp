@@ -4,25 +4,25 @@
 
 namespace actionpool::engine {
 
-WorkTaskLookup LibraryWorkTaskSource::find(std::string_view name) const {
+proto::Result<std::shared_ptr<const proto::Plan>> LibraryWorkTaskSource::find(std::string_view name) const {
   std::lock_guard lock(mu_);
   if (auto it = cache_.find(name); it != cache_.end()) return it->second;
   const std::string file = std::string(name) + ".xml";
   if (auto why = proto::Library::refusal(file))
-    return proto::Error{"workTask name '" + std::string(name) + "' refused: " + *why, proto::Severity::Fatal, {}};
+    return proto::make_error(proto::ErrorCode::InvalidArgument, "workTask name '" + std::string(name) + "' refused: " + *why);
   auto path = library_.find(library_.worktask_dirs, file);
   if (!path) {
     std::string dirs;
     for (const auto& d : library_.worktask_dirs) dirs += (dirs.empty() ? "" : ", ") + d.string();
-    return proto::Error{"unknown workTask " + std::string(name) + ": no " + file + " in the worktask folders (" +
-                            (dirs.empty() ? std::string("none configured") : dirs) + ")",
-                        proto::Severity::Fatal, {}};
+    return proto::make_error(proto::ErrorCode::NotFound, "unknown workTask " + std::string(name) + ": no " + file +
+                                                             " in the worktask folders (" +
+                                                             (dirs.empty() ? std::string("none configured") : dirs) + ")");
   }
   auto loaded = proto::load_plan(*path);
   if (!loaded) {
     std::string why = loaded.diagnostics.str();
     while (!why.empty() && why.back() == '\n') why.pop_back();
-    return proto::Error{"workTask " + std::string(name) + " does not load: " + why, proto::Severity::Fatal, {}};
+    return proto::make_error(proto::ErrorCode::InvalidArgument, "workTask " + std::string(name) + " does not load: " + why);
   }
   auto plan = std::make_shared<const proto::Plan>(std::move(*loaded.value));
   cache_.emplace(std::string(name), plan);

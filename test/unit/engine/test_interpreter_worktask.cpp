@@ -218,28 +218,29 @@ TEST_CASE("LibraryWorkTaskSource loads <name>.xml from the worktask folders once
   engine::LibraryWorkTaskSource source(library);
 
   auto nap = source.find("Nap");
-  const std::string nap_error = std::holds_alternative<proto::Error>(nap) ? std::get<proto::Error>(nap).message : "";
+  const std::string nap_error = nap.ok() ? "" : nap.error().message;
   INFO(nap_error);
-  REQUIRE(std::holds_alternative<std::shared_ptr<const proto::Plan>>(nap));
-  const auto first = std::get<std::shared_ptr<const proto::Plan>>(nap);
+  REQUIRE(nap.ok());
+  const auto first = nap.value();
   std::filesystem::remove(dir.path / "Nap.xml");
   auto again = source.find("Nap");
-  REQUIRE(std::holds_alternative<std::shared_ptr<const proto::Plan>>(again));
-  CHECK(std::get<std::shared_ptr<const proto::Plan>>(again) == first);  // cached
+  REQUIRE(again.ok());
+  CHECK(again.value() == first);  // cached
 
   auto missing = source.find("LookAround");
-  REQUIRE(std::holds_alternative<proto::Error>(missing));
-  CHECK(std::get<proto::Error>(missing).message.find("no LookAround.xml in the worktask folders") != std::string::npos);
+  REQUIRE(!missing.ok());
+  CHECK(missing.error().message.find("no LookAround.xml in the worktask folders") != std::string::npos);
+  CHECK(missing.error().code == proto::ErrorCode::NotFound);
 
   auto bad = source.find("Bad");
-  REQUIRE(std::holds_alternative<proto::Error>(bad));
-  const auto& why = std::get<proto::Error>(bad).message;
+  REQUIRE(!bad.ok());
+  const auto& why = bad.error().message;
   CHECK(why.find("workTask Bad does not load: ") == 0);
   CHECK(why.find("Bad.xml:2") != std::string::npos);  // the loader's file:line
 
   auto escape = source.find("../Nap");
-  REQUIRE(std::holds_alternative<proto::Error>(escape));
-  CHECK(std::get<proto::Error>(escape).message.find("refused") != std::string::npos);
+  REQUIRE(!escape.ok());
+  CHECK(escape.error().message.find("refused") != std::string::npos);
 
   // And the interpreter runs a workTask loaded from a file.
   dir.write("Nap2.xml", proto::save_plan(wait_worktask()));
