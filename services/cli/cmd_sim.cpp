@@ -82,11 +82,11 @@ int render(std::span<const std::string> args, std::ostream& out, std::ostream& e
       return cli::kExitFailure;
     }
     auto setup = sim::sim_setup_from_config(*cfg.value);
-    if (auto* e = std::get_if<proto::Error>(&setup)) {
-      err << e->message << "\n";
+    if (!setup.ok()) {
+      err << setup.error().message << "\n";
       return cli::kExitFailure;
     }
-    auto& s = std::get<sim::SimSetup>(setup);
+    auto& s = setup.value();
     world = std::move(s.world);
     opt.robot = s.params.sim.start;
     opt.robot_radius = s.params.sim.platform.radius;

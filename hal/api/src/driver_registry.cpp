@@ -11,14 +11,15 @@ void DriverRegistry::add(std::string name, std::string description, DriverFactor
   entries_.push_back({std::move(name), std::move(description), std::move(factory)});
 }
 
-RobotOrError DriverRegistry::create(const proto::RobotConfig& config, EventLoop& loop) const {
+proto::Result<std::unique_ptr<Robot>> DriverRegistry::create(const proto::RobotConfig& config, EventLoop& loop) const {
   for (const auto& e : entries_)
     if (e.name == config.driver.name) return e.factory(config, loop);
   std::string known;
   for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
-  return proto::Error{"robot '" + config.name + "': unknown HAL driver '" + config.driver.name + "' (registered: " +
-                          (known.empty() ? "none" : known) + ")",
-                      proto::Severity::Fatal, "hal"};
+  return proto::make_error(proto::ErrorCode::NotFound,
+                           "robot '" + config.name + "': unknown HAL driver '" + config.driver.name +
+                               "' (registered: " + (known.empty() ? "none" : known) + ")",
+                           "hal");
 }
 
 std::vector<std::pair<std::string, std::string>> DriverRegistry::list() const {

@@ -31,7 +31,7 @@ class BaseReservation final : public hal::Reservation {
   void cancel() override {
     if (auto r = run_.lock()) {
       r->done = nullptr;  // after cancel() the completion callback is never called
-      owner_.finish(r, std::nullopt);
+      owner_.finish(r, proto::Status{});
     }
   }
   void pause() override {
@@ -247,7 +247,7 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
     run->timer = loop_.post([this, run, msg] { finish(run, proto::Error{msg, proto::Severity::Fatal, "base"}); });
   };
   if (target.is_self()) {
-    run->timer = loop_.post([this, run] { finish(run, std::nullopt); });
+    run->timer = loop_.post([this, run] { finish(run, proto::Status{}); });
     return std::make_unique<BaseReservation>(*this, run);
   }
   const auto goal = resolve(target, &run->theta, &run->has_theta);
@@ -279,14 +279,14 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
   return std::make_unique<BaseReservation>(*this, run);
 }
 
-void BaseResource::finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error) {
+void BaseResource::finish(const std::shared_ptr<Run>& run, proto::Status status) {
   if (run->over) return;
   run->over = true;
   loop_.cancel(run->timer);
   driver_.set_velocity({});
   auto done = std::move(run->done);
   run->done = nullptr;
-  if (done) done(std::move(error));
+  if (done) done(std::move(status));
 }
 
 void BaseResource::tick(const std::shared_ptr<Run>& run) {
@@ -324,7 +324,7 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
   const bool at_xy = run->object ? d.norm() <= run->sx : (std::abs(d.x) <= run->sx && std::abs(d.y) <= run->sy);
   if (at_xy) {
     const double err = run->has_theta ? wrap_angle(run->theta - th) : 0.0;
-    if (std::abs(err) <= run->stheta) return finish(run, std::nullopt);
+    if (std::abs(err) <= run->stheta) return finish(run, proto::Status{});
     const double w = std::clamp(params_.heading_gain * err, -lim.max_omega, lim.max_omega);
     driver_.set_velocity({0, 0, std::abs(w) < 0.15 ? std::copysign(0.15, err) : w});
     return;

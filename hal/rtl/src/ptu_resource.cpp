@@ -36,7 +36,7 @@ class PtuReservation final : public hal::Reservation {
   void cancel() override {
     if (auto r = run_.lock()) {
       r->done = nullptr;
-      owner_.finish(r, std::nullopt);
+      owner_.finish(r, proto::Status{});
     }
   }
   void pause() override {
@@ -70,7 +70,7 @@ hal::ResourceState PtuResource::state() const {
   return {{p.pan, p.tilt, p.zoom}, {1e-6, 1e-6, 1e-4}, loop_.now()};
 }
 
-std::variant<PtuPose, proto::Error> PtuResource::resolve(const hal::Target& t, const PtuPose& current) const {
+proto::Result<PtuPose> PtuResource::resolve(const hal::Target& t, const PtuPose& current) const {
   const PtuLimits lim = driver_.limits();
   PtuPose want = current;
   if (t.object_id && !t.is_self()) {
@@ -104,8 +104,8 @@ hal::Estimate PtuResource::estimate(const hal::ResourceState& from, const hal::T
   if (from.pose.size() > 1) cur.tilt = from.pose[1];
   if (from.pose.size() > 2) cur.zoom = from.pose[2];
   auto r = resolve(target, cur);
-  if (std::holds_alternative<proto::Error>(r)) return {0, 0, false};
-  const PtuPose g = std::get<PtuPose>(r);
+  if (!r.ok()) return {0, 0, false};
+  const PtuPose g = r.value();
   const PtuLimits lim = driver_.limits();
   // The axes move at the same time: the slowest one decides, plus the zoom (thesis §5.1, SPEC §1.1).
   const double t = std::max(std::abs(g.pan - cur.pan) / lim.pan_rate, std::abs(g.tilt - cur.tilt) / lim.tilt_rate) +
@@ -128,14 +128,14 @@ std::unique_ptr<hal::Reservation> PtuResource::reserve(const hal::Target& target
   return std::make_unique<PtuReservation>(*this, run);
 }
 
-void PtuResource::finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error) {
+void PtuResource::finish(const std::shared_ptr<Run>& run, proto::Status status) {
   if (run->over) return;
   run->over = true;
   loop_.cancel(run->timer);
-  if (error) driver_.set_target(driver_.current());
+  if (!status.ok()) driver_.set_target(driver_.current());
   auto done = std::move(run->done);
   run->done = nullptr;
-  if (done) done(std::move(error));
+  if (done) done(std::move(status));
 }
 
 void PtuResource::tick(const std::shared_ptr<Run>& run) {
@@ -145,12 +145,12 @@ void PtuResource::tick(const std::shared_ptr<Run>& run) {
   if (run->paused) return;
   const PtuPose cur = driver_.current();
   auto r = resolve(run->target, cur);  // every step: a moving object is followed
-  if (auto* e = std::get_if<proto::Error>(&r)) return finish(run, *e);
-  run->goal = std::get<PtuPose>(r);
+  if (!r.ok()) return finish(run, r.error());
+  run->goal = r.value();
   driver_.set_target(run->goal);
   if (std::abs(cur.pan - run->goal.pan) <= run->sp && std::abs(cur.tilt - run->goal.tilt) <= run->st &&
       std::abs(cur.zoom - run->goal.zoom) <= run->sz)
-    return finish(run, std::nullopt);
+    return finish(run, proto::Status{});
   if (now > run->deadline) return finish(run, proto::Error{"ptu: did not reach the target in time", proto::Severity::Fatal, "ptu"});
 }
 

@@ -111,7 +111,8 @@ struct ParamReader {
 
   void fail(const std::string& key, const std::string& what) {
     if (!error)
-      error = proto::Error{cfg.file.string() + ": driver 'sim' parameter '" + key + "': " + what, proto::Severity::Fatal, "hal"};
+      error = proto::make_error(proto::ErrorCode::InvalidArgument,
+                                cfg.file.string() + ": driver 'sim' parameter '" + key + "': " + what, "hal");
   }
   void num(const char* key, double& into, double lo = -1e300, double hi = 1e300) {
     auto v = cfg.driver.get(key);
@@ -135,7 +136,7 @@ struct ParamReader {
 
 }  // namespace
 
-std::variant<SimSetup, proto::Error> sim_setup_from_config(const proto::RobotConfig& cfg) {
+proto::Result<SimSetup> sim_setup_from_config(const proto::RobotConfig& cfg) {
   SimSetup s;
   SimRobotParams& p = s.params;
   p.name = cfg.name;
@@ -183,9 +184,13 @@ std::variant<SimSetup, proto::Error> sim_setup_from_config(const proto::RobotCon
   if (r.error) return *r.error;
 
   const auto wf = cfg.driver.get("world");
-  if (!wf) return proto::Error{cfg.file.string() + ": driver 'sim' needs parameter 'world' (a world file)", proto::Severity::Fatal, "hal"};
+  if (!wf)
+    return proto::make_error(proto::ErrorCode::InvalidArgument,
+                             cfg.file.string() + ": driver 'sim' needs parameter 'world' (a world file)", "hal");
   auto loaded = load_world(cfg.resolve(*wf));
-  if (!loaded) return proto::Error{"world file of robot '" + cfg.name + "':\n" + loaded.diagnostics.str(), proto::Severity::Fatal, "hal"};
+  if (!loaded)
+    return proto::make_error(proto::ErrorCode::InvalidArgument,
+                             "world file of robot '" + cfg.name + "':\n" + loaded.diagnostics.str(), "hal");
   s.world = std::move(*loaded.value);
   // Start pose: "x, y, theta" or the name of a place in the world.
   if (auto st = cfg.driver.get("start")) {
@@ -204,9 +209,10 @@ std::variant<SimSetup, proto::Error> sim_setup_from_config(const proto::RobotCon
         v.push_back(x);
       }
       if (v.size() < 2 || v.size() > 3)
-        return proto::Error{cfg.file.string() + ": driver 'sim' parameter 'start': '" + *st +
-                                "' is neither \"x, y[, theta]\" nor a place of the world",
-                            proto::Severity::Fatal, "hal"};
+        return proto::make_error(proto::ErrorCode::InvalidArgument,
+                                 cfg.file.string() + ": driver 'sim' parameter 'start': '" + *st +
+                                     "' is neither \"x, y[, theta]\" nor a place of the world",
+                                 "hal");
       p.sim.start = {v[0], v[1], v.size() > 2 ? v[2] : 0.0};
     }
   }
@@ -215,11 +221,11 @@ std::variant<SimSetup, proto::Error> sim_setup_from_config(const proto::RobotCon
 
 void register_driver(hal::DriverRegistry& registry) {
   registry.add("sim", "the simulated robot (hal/sim): world file, platform, laser, PTU camera, speaker",
-               [](const proto::RobotConfig& cfg, hal::EventLoop& loop) -> hal::RobotOrError {
+               [](const proto::RobotConfig& cfg, hal::EventLoop& loop) -> proto::Result<std::unique_ptr<hal::Robot>> {
                  auto setup = sim_setup_from_config(cfg);
-                 if (auto* e = std::get_if<proto::Error>(&setup)) return *e;
-                 auto& s = std::get<SimSetup>(setup);
-                 return std::make_unique<SimRobot>(std::move(s.world), std::move(s.params), loop);
+                 if (!setup.ok()) return setup.error();
+                 auto& s = setup.value();
+                 return std::unique_ptr<hal::Robot>(std::make_unique<SimRobot>(std::move(s.world), std::move(s.params), loop));
                });
 }
 

@@ -105,17 +105,19 @@ std::vector<hal::ObjectInfo> SimWorldAccess::by_class(std::string_view cls) cons
   return out;
 }
 
-std::optional<proto::Error> SimWorldAccess::store_texture(hal::Id id, const hal::Image& image, bool front) {
-  if (!object(id)) return proto::Error{"world model: no object " + std::to_string(id) + " to store a texture on",
-                                       proto::Severity::Fatal, "worldmodel"};
+proto::Status SimWorldAccess::store_texture(hal::Id id, const hal::Image& image, bool front) {
+  if (!object(id))
+    return proto::make_error(proto::ErrorCode::NotFound,
+                             "world model: no object " + std::to_string(id) + " to store a texture on", "worldmodel");
   if (image.width <= 0 || image.height <= 0 ||
       image.bgr.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
-    return proto::Error{"world model: texture for object " + std::to_string(id) + " is not a " + std::to_string(image.width) +
-                            "x" + std::to_string(image.height) + " BGR image",
-                        proto::Severity::Fatal, "worldmodel"};
+    return proto::make_error(proto::ErrorCode::InvalidArgument,
+                             "world model: texture for object " + std::to_string(id) + " is not a " +
+                                 std::to_string(image.width) + "x" + std::to_string(image.height) + " BGR image",
+                             "worldmodel");
   std::lock_guard lock(mu_);
   textures_[{id, front}] = image;
-  return std::nullopt;
+  return {};
 }
 
 void SimWorldAccess::put(const hal::ObjectInfo& info) {

@@ -422,12 +422,12 @@ std::string world_to_xml(const World& w) {
   return os.str();
 }
 
-std::optional<proto::Error> save_world(const World& world, const std::filesystem::path& file) {
+proto::Status save_world(const World& world, const std::filesystem::path& file) {
   std::ofstream out(file, std::ios::binary);
-  if (!out) return proto::Error{"cannot write world file " + file.string(), proto::Severity::Fatal, "sim"};
+  if (!out) return proto::make_error(proto::ErrorCode::Unavailable, "cannot write world file " + file.string(), "sim");
   out << world_to_xml(world);
-  if (!out) return proto::Error{"failed writing world file " + file.string(), proto::Severity::Fatal, "sim"};
-  return std::nullopt;
+  if (!out) return proto::make_error(proto::ErrorCode::Unavailable, "failed writing world file " + file.string(), "sim");
+  return {};
 }
 
 }  // namespace actionpool::sim

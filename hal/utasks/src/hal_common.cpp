@@ -107,10 +107,10 @@ void ReservationDriver::begin(hal::Resource& resource, const hal::Target& target
   auto state = std::make_shared<State>();
   state_ = state;
   auto wake = ctx.wake;
-  reservation_ = resource.reserve(target, [state, wake](std::optional<proto::Error> error) {
+  reservation_ = resource.reserve(target, [state, wake](proto::Status status) {
     if (state->done) return;
     state->done = true;
-    state->error = std::move(error);
+    if (!status.ok()) state->error = status.error();
     if (wake) wake();
   });
 }

@@ -205,9 +205,11 @@ double wall_resolution(const hal::WallPlane& wall, const hal::Image& image) {
   return depth > 0 ? cam.fx() / depth : 0;
 }
 
-std::variant<StitchResult, proto::Error> stitch_wall(const hal::WallPlane& wall, const std::vector<const hal::Image*>& images,
-                                                     const StitchParams& params) {
-  auto bad = [](std::string m) { return proto::Error{std::move(m), proto::Severity::Recoverable, {}}; };
+proto::Result<StitchResult> stitch_wall(const hal::WallPlane& wall, const std::vector<const hal::Image*>& images,
+                                        const StitchParams& params) {
+  auto bad = [](std::string m) {
+    return proto::Error{std::move(m), proto::Severity::Recoverable, {}, proto::ErrorCode::InvalidArgument};
+  };
   if (!(wall.width > 0 && wall.height > 0)) return bad("the wall segment has no size");
   double ppm = params.pixels_per_metre;
   if (ppm <= 0)

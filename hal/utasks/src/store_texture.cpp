@@ -22,7 +22,8 @@ class StoreTexture final : public hal::UTask {
     auto image = ctx.robot.images().get(*handle);
     if (!image)
       return Step::fail("StoreTexture: no image stored under handle '" + *handle + "'", proto::Severity::Recoverable);
-    if (auto err = world->store_texture(*id, *image, front)) return from_error("StoreTexture", *err);
+    if (auto stored = world->store_texture(*id, *image, front); !stored.ok())
+      return from_error("StoreTexture", stored.error());
     return Step::done();
   }
   Step step(hal::UTaskContext&) override { return Step::done(); }

@@ -36,9 +36,11 @@ std::string WallShots::to_text() const {
   return s.str();
 }
 
-std::variant<WallShots, proto::Error> compute_wall_shots(const hal::WallPlane& wall, const WallShotParams& p,
-                                                         const hal::CameraGeometry& camera) {
-  auto bad = [](std::string m) { return proto::Error{std::move(m), proto::Severity::Recoverable, {}}; };
+proto::Result<WallShots> compute_wall_shots(const hal::WallPlane& wall, const WallShotParams& p,
+                                            const hal::CameraGeometry& camera) {
+  auto bad = [](std::string m) {
+    return proto::Error{std::move(m), proto::Severity::Recoverable, {}, proto::ErrorCode::InvalidArgument};
+  };
   if (!(p.overlap_h >= 0 && p.overlap_h <= 0.9)) return bad("overlapH must be in [0, 0.9]");
   if (!(p.overlap_v >= 0 && p.overlap_v <= 0.9)) return bad("overlapV must be in [0, 0.9]");
   if (!(p.distance > 0)) return bad("distance must be > 0");
@@ -114,8 +116,8 @@ class ComputeWallShots final : public hal::UTask {
                         proto::Severity::Recoverable);
     const hal::CameraGeometry cam = ctx.robot.camera() ? ctx.robot.camera()->geometry() : hal::CameraGeometry{};
     auto result = compute_wall_shots(*plane, wp, cam);
-    if (auto* e = std::get_if<proto::Error>(&result)) return Step::fail("ComputeWallShots: " + e->message, e->severity);
-    const auto& shots = std::get<WallShots>(result);
+    if (!result.ok()) return Step::fail("ComputeWallShots: " + result.error().message, result.error().severity);
+    const auto& shots = result.value();
     ctx.outputs["count"] = static_cast<std::int64_t>(shots.shots.size());
     ctx.outputs["columns"] = shots.columns;
     ctx.outputs["rows"] = shots.rows;

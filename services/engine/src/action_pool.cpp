@@ -772,15 +772,15 @@ void ActionPool::start(PoolAction& a) {
   const std::uint64_t gen = exec_->gen;
   std::weak_ptr<bool> alive = alive_;
   // The continuation is posted so a resource that answers inside reserve() sees a consistent pool.
-  auto res = resource_.reserve(a.target, [this, gen, alive](std::optional<proto::Error> err) {
+  auto res = resource_.reserve(a.target, [this, gen, alive](proto::Status err) {
     loop_.post([this, gen, alive, err] {
       if (auto l = alive.lock(); !l || !*l) return;
       if (!exec_ || exec_->gen != gen || exec_->stage != Stage::Reserving) return;
       PoolAction* ra = find(exec_->action);
       if (!ra) return;
       exec_->reservation.reset();
-      if (err) {
-        handle_error(ra->id, *err);
+      if (!err.ok()) {
+        handle_error(ra->id, err.error());
         return;
       }
       const double took = loop_.now() - exec_->stage_started_at - exec_->stage_paused_total;

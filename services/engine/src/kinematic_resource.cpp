@@ -69,7 +69,7 @@ class KinematicReservation final : public hal::Reservation {
         m->owner->settle(*m);
         m->active = false;
         if (m->owner->motion_ == m) m->owner->motion_.reset();
-        m->done(std::nullopt);
+        m->done(proto::Status{});
       }
     });
   }
@@ -187,7 +187,7 @@ std::unique_ptr<hal::Reservation> KinematicResource::reserve(const hal::Target& 
       mm->owner->settle(*mm);
       mm->active = false;
       if (mm->owner->motion_ == mm) mm->owner->motion_.reset();
-      mm->done(std::nullopt);
+      mm->done(proto::Status{});
     }
   });
   return std::make_unique<KinematicReservation>(m);

@@ -45,13 +45,13 @@ std::vector<hal::ObjectInfo> WorldModelAccess::by_class(std::string_view cls) co
   return out;
 }
 
-std::optional<proto::Error> WorldModelAccess::store_texture(Id id, const hal::Image& image, bool front) {
+proto::Status WorldModelAccess::store_texture(Id id, const hal::Image& image, bool front) {
   std::lock_guard lk(mutex_);
   auto jpeg = encode_jpeg(image, model_.options().max_picture_bytes);
   if (!jpeg) return to_proto(jpeg.error(), "world model: texture of object " + std::to_string(id));
   if (auto e = model_.set_picture(id, front ? PictureSide::Front : PictureSide::Back, *jpeg))
     return to_proto(*e, "world model: texture of object " + std::to_string(id));
-  return std::nullopt;
+  return {};
 }
 
 Result<std::vector<std::uint8_t>> encode_jpeg(const hal::Image& image, std::size_t max_bytes) {

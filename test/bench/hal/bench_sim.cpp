@@ -41,7 +41,7 @@ Result run(const sim::World& world, double camera_hz, double sim_seconds) {
     hal::Target t;
     t.location = {p->x, p->y};
     t.sigma = {0.2, 0.2};
-    res = robot.base().reserve(t, [&](std::optional<proto::Error>) {
+    res = robot.base().reserve(t, [&](const proto::Status&) {
       ++r.goals;
       loop.post(go);
     });

@@ -120,7 +120,7 @@ class KinematicAxes final : public hal::Resource {
     }
     if (there) {
       run->finished = true;
-      run->done(std::nullopt);
+      run->done(proto::Status{});
       return;
     }
     loop_.call_after(kDt, [this, w] { tick(w); });
@@ -255,11 +255,11 @@ class KinematicRobot final : public hal::Robot {
         if (o.cls == cls) out.push_back(o);
       return out;
     }
-    std::optional<proto::Error> store_texture(hal::Id id, const hal::Image& image, bool) override {
-      if (r_.store_error) return r_.store_error;
+    proto::Status store_texture(hal::Id id, const hal::Image& image, bool) override {
+      if (r_.store_error) return *r_.store_error;
       if (!objects.contains(id)) return proto::Error{"no object " + std::to_string(id), proto::Severity::Recoverable, "world"};
       r_.textures_stored.emplace_back(id, image.width);
-      return std::nullopt;
+      return {};
     }
     KinematicRobot& r_;
     std::map<hal::Id, hal::ObjectInfo> objects;

@@ -47,9 +47,9 @@ struct Outcome {
 inline Outcome drive(hal::VirtualLoop& loop, hal::Resource& res, const hal::Target& target, double limit = 300) {
   Outcome out;
   const double t0 = loop.now();
-  auto r = res.reserve(target, [&](std::optional<proto::Error> e) {
+  auto r = res.reserve(target, [&](proto::Status s) {
     out.reported = true;
-    out.error = std::move(e);
+    if (!s.ok()) out.error = s.error();
     out.time = loop.now() - t0;
   });
   loop.run_until_true([&] { return out.reported; }, t0 + limit);

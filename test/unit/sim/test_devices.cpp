@@ -97,9 +97,9 @@ TEST_CASE("the in-memory world model holds the world file's objects and the live
   img.width = 2;
   img.height = 1;
   img.bgr.assign(6, 7);
-  CHECK_FALSE(wm->store_texture(101, img).has_value());
+  CHECK(wm->store_texture(101, img).ok());
   CHECK(robot.sim_world().texture(101)->bgr == img.bgr);
-  CHECK(wm->store_texture(999, img)->message == "world model: no object 999 to store a texture on");
+  CHECK(wm->store_texture(999, img).error().message == "world model: no object 999 to store a texture on");
   img.bgr.resize(5);
-  CHECK(wm->store_texture(101, img).has_value());
+  CHECK(!wm->store_texture(101, img).ok());
 }

@@ -113,7 +113,7 @@ TEST_CASE("pause holds the robot, resume continues to the goal") {
   hal::VirtualLoop loop;
   sim::SimRobot robot(simtest::shipped_world("mary_lab.xml"),
                       simtest::params_for(sim::PlatformKind::Differential, {1.2, 3.0, 0.0}), loop);
-  std::optional<std::optional<proto::Error>> done;
+  std::optional<proto::Status> done;
   auto r = robot.base().reserve(pose_target(6.5, 1.0), [&](auto e) { done = e; });
   loop.run_for(3.0);
   r->pause();
@@ -125,7 +125,7 @@ TEST_CASE("pause holds the robot, resume continues to the goal") {
   r->resume();
   loop.run_until_true([&] { return done.has_value(); }, loop.now() + 120);
   REQUIRE(done.has_value());
-  CHECK(!done->has_value());
+  CHECK(done->ok());
 }
 
 TEST_CASE("unreachable and malformed targets fail with a message") {

@@ -33,8 +33,8 @@ TEST_CASE("the shipped robot configs load and build their robots") {
     CHECK_FALSE(cfg.value->library.action_dirs.empty());
     hal::VirtualLoop loop;
     auto made = registry.create(*cfg.value, loop);
-    REQUIRE(std::holds_alternative<std::unique_ptr<hal::Robot>>(made));
-    auto& robot = std::get<std::unique_ptr<hal::Robot>>(made);
+    REQUIRE(made.ok());
+    auto& robot = made.value();
     CHECK(robot->name() == cfg.value->name);
     CHECK(robot->resource("base") != nullptr);
     CHECK(robot->resource("PS") == robot->resource("base"));
@@ -63,8 +63,9 @@ TEST_CASE("an unknown driver is an error that lists the known ones") {
   REQUIRE(cfg);
   hal::VirtualLoop loop;
   auto made = registry.create(*cfg.value, loop);
-  REQUIRE(std::holds_alternative<proto::Error>(made));
-  CHECK(std::get<proto::Error>(made).message == "robot 'r': unknown HAL driver 'roboteq' (registered: sim)");
+  REQUIRE(!made.ok());
+  CHECK(made.error().message == "robot 'r': unknown HAL driver 'roboteq' (registered: sim)");
+  CHECK(made.error().code == proto::ErrorCode::NotFound);
 }
 
 TEST_CASE("bad driver parameters name the parameter") {
@@ -72,8 +73,8 @@ TEST_CASE("bad driver parameters name the parameter") {
     auto cfg = parse(params);
     REQUIRE(cfg);
     auto s = sim::sim_setup_from_config(*cfg.value);
-    REQUIRE(std::holds_alternative<proto::Error>(s));
-    CHECK(std::get<proto::Error>(s).message.find(expect) != std::string::npos);
+    REQUIRE(!s.ok());
+    CHECK(s.error().message.find(expect) != std::string::npos);
   };
   check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"max_speed\" value=\"fast\"/>",
         "driver 'sim' parameter 'max_speed': 'fast' is not a number");
@@ -88,9 +89,9 @@ TEST_CASE("bad driver parameters name the parameter") {
   auto ok = parse("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"start\" value=\"3, 6.5, 0.5\"/>");
   REQUIRE(ok);
   auto s = sim::sim_setup_from_config(*ok.value);
-  REQUIRE(std::holds_alternative<sim::SimSetup>(s));
-  CHECK(std::get<sim::SimSetup>(s).params.sim.start.y == 6.5);
-  CHECK(std::get<sim::SimSetup>(s).params.aliases.at("B") == "base");
+  REQUIRE(s.ok());
+  CHECK(s.value().params.sim.start.y == 6.5);
+  CHECK(s.value().params.aliases.at("B") == "base");
 }
 
 TEST_CASE("robot config errors name file:line") {
@@ -113,8 +114,8 @@ TEST_CASE("time_scale: the simulator steps in robot time on a scaled real loop")
   hal::DriverRegistry registry;
   sim::register_driver(registry);
   auto made = registry.create(*cfg.value, loop);
-  REQUIRE(std::holds_alternative<std::unique_ptr<hal::Robot>>(made));
-  auto* sr = dynamic_cast<sim::SimRobot*>(std::get<std::unique_ptr<hal::Robot>>(made).get());
+  REQUIRE(made.ok());
+  auto* sr = dynamic_cast<sim::SimRobot*>(made.value().get());
   REQUIRE(sr != nullptr);
   // Stop once 5 robot seconds have been simulated (0.1 s of wall clock); no sleeps, the loop's
   // own timer ends the run.

@@ -80,7 +80,7 @@ TEST_CASE("save and load round-trip") {
   }
   CHECK(v.objects[3].yaw == w.objects[3].yaw);  // 17 digits: bit-exact
   const auto tmp = std::filesystem::temp_directory_path() / "actionpool_world_roundtrip.xml";
-  REQUIRE_FALSE(sim::save_world(w, tmp).has_value());
+  REQUIRE(sim::save_world(w, tmp).ok());
   auto from_file = sim::load_world(tmp);
   CHECK(from_file);
   std::filesystem::remove(tmp);

@@ -48,8 +48,8 @@ TEST_CASE("PhotographObject runs on both platforms: drive, point the camera, tak
     hal::DriverRegistry drivers;
     sim::register_driver(drivers);
     auto made = drivers.create(*config.value, loop);
-    REQUIRE(std::holds_alternative<std::unique_ptr<hal::Robot>>(made));
-    auto robot = std::move(std::get<std::unique_ptr<hal::Robot>>(made));
+    REQUIRE(made.ok());
+    auto robot = std::move(made.value());
     auto* sim_robot = dynamic_cast<sim::SimRobot*>(robot.get());
     REQUIRE(sim_robot != nullptr);
 

@@ -93,7 +93,7 @@ TEST_CASE("twelve shots of a wall stitch into its texture (perspective compensat
   WallScene s;
   auto shots = s.run("PS_uTaskComputeWallShots", {{"wallID", kWall}, {"distance", 1.5}});
   REQUIRE(shots->outputs().at("count").as_int() == 12);
-  const auto plan = std::get<utasks::WallShots>(utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry));
+  const auto plan = utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry).value();
   for (const auto& shot : plan.shots) s.take(shot);
   CHECK(s.robot.images().handles("wall12_").size() == 12);
 
@@ -136,7 +136,7 @@ TEST_CASE("twelve shots of a wall stitch into its texture (perspective compensat
 
 TEST_CASE("a human in a shot spoils the texture; re-taking that shot restores it") {
   WallScene s;
-  const auto plan = std::get<utasks::WallShots>(utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry));
+  const auto plan = utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry).value();
   for (const auto& shot : plan.shots) s.take(shot);
   const double clean = s.stitched_ncc();
 
@@ -193,7 +193,7 @@ TEST_CASE("StitchImages errors name the missing image and the wall") {
 
 TEST_CASE("StitchImages works one image per step and can be aborted between images") {
   WallScene s;
-  const auto plan = std::get<utasks::WallShots>(utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry));
+  const auto plan = utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry).value();
   for (const auto& shot : plan.shots) s.take(shot);
   test::UTaskRunner r(s.loop, s.robot, s.reg.create("PS_uTaskStitchImages"), {{"wallID", kWall}, {"images", "wall12_*"}, {"handle", "t"}});
   r.start();
@@ -208,7 +208,7 @@ TEST_CASE("StitchImages works one image per step and can be aborted between imag
 
 TEST_CASE("optional overlap registration: exact poses need no correction, a displaced shot is pulled back") {
   WallScene s;
-  const auto plan = std::get<utasks::WallShots>(utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry));
+  const auto plan = utasks::compute_wall_shots(s.wall, {0.2, 0.2, 1.5, 1}, s.robot.geometry).value();
   for (const auto& shot : plan.shots) s.take(shot);
   std::vector<hal::Image> images;
   for (int k = 1; k <= 12; ++k) images.push_back(*s.robot.images().get("wall12_" + std::to_string(k)));

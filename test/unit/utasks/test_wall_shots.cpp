@@ -64,8 +64,8 @@ TEST_CASE("Fig. 7.13: three images from the bottom up at each of four locations,
   utasks::WallShotParams p;
   p.distance = 1.5;
   auto result = utasks::compute_wall_shots(wall, p, cam);
-  REQUIRE(std::holds_alternative<utasks::WallShots>(result));
-  const auto& shots = std::get<utasks::WallShots>(result);
+  REQUIRE(result.ok());
+  const auto& shots = result.value();
   CHECK(shots.columns == 4);
   CHECK(shots.rows == 3);
   REQUIRE(shots.shots.size() == 12);
@@ -134,23 +134,23 @@ TEST_CASE("more distance or zoom changes the number of shots; bad parameters are
   hal::CameraGeometry cam;
   utasks::WallShotParams p;
   p.distance = 4.0;
-  auto far = std::get<utasks::WallShots>(utasks::compute_wall_shots(wall, p, cam));
+  auto far = utasks::compute_wall_shots(wall, p, cam).value();
   CHECK(far.shots.size() < 12);
   p.distance = 1.5;
   p.zoom = 2;
-  auto zoomed = std::get<utasks::WallShots>(utasks::compute_wall_shots(wall, p, cam));
+  auto zoomed = utasks::compute_wall_shots(wall, p, cam).value();
   CHECK(zoomed.shots.size() > 12);
   p.zoom = 1;
   p.overlap_h = 0.5;
-  CHECK(std::get<utasks::WallShots>(utasks::compute_wall_shots(wall, p, cam)).columns > 4);
+  CHECK(utasks::compute_wall_shots(wall, p, cam).value().columns > 4);
 
   p.overlap_h = 0.95;
   auto bad = utasks::compute_wall_shots(wall, p, cam);
-  REQUIRE(std::holds_alternative<proto::Error>(bad));
-  CHECK(std::get<proto::Error>(bad).message.find("overlapH") != std::string::npos);
+  REQUIRE(!bad.ok());
+  CHECK(bad.error().message.find("overlapH") != std::string::npos);
   p.overlap_h = 0.2;
   p.distance = -1;
-  CHECK(std::get<proto::Error>(utasks::compute_wall_shots(wall, p, cam)).message.find("distance") != std::string::npos);
+  CHECK(utasks::compute_wall_shots(wall, p, cam).error().message.find("distance") != std::string::npos);
 }
 
 TEST_CASE("the ComputeWallShots uTask reads the wall from the world model and returns indexed shots") {
@@ -170,7 +170,7 @@ TEST_CASE("the ComputeWallShots uTask reads the wall from the world model and re
   CHECK(r.outputs().at("count").as_int() == 12);
   CHECK(r.outputs().at("columns").as_int() == 4);
   CHECK(r.outputs().at("rows").as_int() == 3);
-  const auto expect = std::get<utasks::WallShots>(utasks::compute_wall_shots(figure_wall(), {0.2, 0.2, 1.5, 1}, robot.geometry));
+  const auto expect = utasks::compute_wall_shots(figure_wall(), {0.2, 0.2, 1.5, 1}, robot.geometry).value();
   CHECK(r.outputs().at("shot1_x").as_double().value() == doctest::Approx(expect.shots[0].location.x));
   CHECK(r.outputs().at("shot12_cz").as_double().value() == doctest::Approx(expect.shots[11].centre[2]));
   CHECK_FALSE(r.outputs().contains("shot13_x"));

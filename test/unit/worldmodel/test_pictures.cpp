@@ -116,18 +116,18 @@ TEST_CASE("hal::WorldAccess: world-frame objects extrapolated to now, camera ima
   CHECK(humans[0].id == alice.id);
 
   auto img = gradient(320, 240);
-  CHECK(!access->store_texture(alice.id, img, true));
+  CHECK(access->store_texture(alice.id, img, true).ok());
   auto pic = m.picture(alice.id, wm::PictureSide::Front).value();
   CHECK(pic.format == wm::PictureFormat::Jpeg);
   CHECK(pic.bytes.size() > 100);
   auto missing = access->store_texture(777777, img, true);
-  REQUIRE(missing);
-  CHECK(missing->message.find("object 777777 does not exist") != std::string::npos);
+  REQUIRE(!missing.ok());
+  CHECK(missing.error().message.find("object 777777 does not exist") != std::string::npos);
   hal::Image broken = img;
   broken.bgr.resize(10);
   auto bad = access->store_texture(alice.id, broken, false);
-  REQUIRE(bad);
-  CHECK(bad->message.find("320x240 but has 10 bytes") != std::string::npos);
+  REQUIRE(!bad.ok());
+  CHECK(bad.error().message.find("320x240 but has 10 bytes") != std::string::npos);
   CHECK(!m.picture(alice.id, wm::PictureSide::Back));
 
   // A big noisy image still fits: quality and size come down until it does.

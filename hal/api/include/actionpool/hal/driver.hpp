@@ -6,25 +6,23 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/robot.hpp"
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/robot_config.hpp"
 
 namespace actionpool::hal {
 
-using RobotOrError = std::variant<std::unique_ptr<Robot>, proto::Error>;
 // The robot lives on `loop` (its resources and sensors step on it) until it is destroyed.
-using DriverFactory = std::function<RobotOrError(const proto::RobotConfig& config, EventLoop& loop)>;
+using DriverFactory = std::function<proto::Result<std::unique_ptr<Robot>>(const proto::RobotConfig& config, EventLoop& loop)>;
 
 class DriverRegistry {
  public:
   void add(std::string name, std::string description, DriverFactory factory);
-  // Error names the driver and lists the registered ones when it is unknown.
-  RobotOrError create(const proto::RobotConfig& config, EventLoop& loop) const;
+  // Error (not_found) names the driver and lists the registered ones when it is unknown.
+  proto::Result<std::unique_ptr<Robot>> create(const proto::RobotConfig& config, EventLoop& loop) const;
   std::vector<std::pair<std::string, std::string>> list() const;  // name, description
 
  private:

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "actionpool/proto/error.hpp"
 #include "actionpool/proto/model.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::hal {
 
@@ -67,8 +67,8 @@ class Reservation {
   virtual void resume() {}
 };
 
-// Called once, on the loop thread: nullopt = reached within sigma, else why not.
-using ReserveDone = std::function<void(std::optional<proto::Error>)>;
+// Called once, on the loop thread: ok() = reached within sigma, else why not.
+using ReserveDone = std::function<void(proto::Status)>;
 
 class Resource {
  public:

@@ -28,8 +28,8 @@ class WorldAccess : public ObjectLocator {
  public:
   virtual std::optional<ObjectInfo> object(Id id) const = 0;
   virtual std::vector<ObjectInfo> by_class(std::string_view cls) const = 0;
-  // Store a picture as the object's front (or back) texture; nullopt on success.
-  virtual std::optional<proto::Error> store_texture(Id id, const Image& image, bool front = true) = 0;
+  // Store a picture as the object's front (or back) texture.
+  virtual proto::Status store_texture(Id id, const Image& image, bool front = true) = 0;
   std::optional<ObjectPose> locate(Id id) const override {
     auto o = object(id);
     if (!o) return std::nullopt;

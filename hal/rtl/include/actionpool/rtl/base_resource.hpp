@@ -81,7 +81,7 @@ class BaseResource final : public hal::Resource {
   std::optional<Vec2> resolve(const hal::Target& t, double* theta, bool* has_theta) const;
   hal::Estimate to_estimate(const PathCost& c, bool holonomic, double theta0, bool has_theta, double theta) const;
   void tick(const std::shared_ptr<Run>& run);
-  void finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error);
+  void finish(const std::shared_ptr<Run>& run, proto::Status status);
   friend class BaseReservation;
 };
 

@@ -3,7 +3,6 @@
 // rate plus zoom time; an object target is looked at from the robot's current pose (the object's
 // pose is read from the world model at every control step, so a moving human is followed).
 #include <memory>
-#include <variant>
 
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/resource.hpp"
@@ -33,7 +32,7 @@ class PtuResource final : public hal::Resource {
   void set_locator(const hal::ObjectLocator* locator) { locator_ = locator; }
 
   // Where the target wants the PTU now; an error names why it cannot (unknown object, limits).
-  std::variant<PtuPose, proto::Error> resolve(const hal::Target& target, const PtuPose& current) const;
+  proto::Result<PtuPose> resolve(const hal::Target& target, const PtuPose& current) const;
 
   struct Run;
 
@@ -45,7 +44,7 @@ class PtuResource final : public hal::Resource {
   const hal::ObjectLocator* locator_;
   std::shared_ptr<Run> run_;
   void tick(const std::shared_ptr<Run>& run);
-  void finish(const std::shared_ptr<Run>& run, std::optional<proto::Error> error);
+  void finish(const std::shared_ptr<Run>& run, proto::Status status);
   friend class PtuReservation;
 };
 

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <variant>
 
 #include "actionpool/hal/driver.hpp"
 #include "actionpool/hal/robot.hpp"
@@ -36,7 +35,7 @@ struct SimSetup {
   World world;
   SimRobotParams params;
 };
-std::variant<SimSetup, proto::Error> sim_setup_from_config(const proto::RobotConfig& config);
+proto::Result<SimSetup> sim_setup_from_config(const proto::RobotConfig& config);
 
 class SimRobot final : public hal::Robot {
  public:

@@ -17,7 +17,7 @@ class SimWorldAccess final : public hal::WorldAccess {
 
   std::optional<hal::ObjectInfo> object(hal::Id id) const override;
   std::vector<hal::ObjectInfo> by_class(std::string_view cls) const override;
-  std::optional<proto::Error> store_texture(hal::Id id, const hal::Image& image, bool front = true) override;
+  proto::Status store_texture(hal::Id id, const hal::Image& image, bool front = true) override;
 
   // Operators / tests: add or move an object (id must not be 0, 1 or a human's).
   void put(const hal::ObjectInfo& info);

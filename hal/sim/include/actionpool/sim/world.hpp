@@ -112,6 +112,6 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& file_l
                                  const std::filesystem::path& folder = {});
 // Write a world in the same format (load(save(w)) == w up to floating-point printing).
 std::string world_to_xml(const World& world);
-std::optional<proto::Error> save_world(const World& world, const std::filesystem::path& file);
+proto::Status save_world(const World& world, const std::filesystem::path& file);
 
 }  // namespace actionpool::sim

@@ -4,12 +4,11 @@
 // plane by the homography its camera pose induces (hal/camera_model.hpp), and the rectified views
 // are blended with weights that fall off towards each image's border (feathering), so seams fade.
 #include <array>
-#include <variant>
 #include <vector>
 
 #include "actionpool/hal/sensors.hpp"
 #include "actionpool/hal/wall_plane.hpp"
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::utasks {
 
@@ -54,7 +53,7 @@ class WallStitcher {
 // Resolution at which `image` sees the wall around its centre [px/m]; 0 if it does not see it.
 double wall_resolution(const hal::WallPlane& wall, const hal::Image& image);
 
-std::variant<StitchResult, proto::Error> stitch_wall(const hal::WallPlane& wall, const std::vector<const hal::Image*>& images,
-                                                     const StitchParams& params = {});
+proto::Result<StitchResult> stitch_wall(const hal::WallPlane& wall, const std::vector<const hal::Image*>& images,
+                                        const StitchParams& params = {});
 
 }  // namespace actionpool::utasks

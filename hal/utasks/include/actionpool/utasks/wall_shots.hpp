@@ -4,12 +4,11 @@
 // left end to its right end as seen from the front, one robot location L1..LN per column, and in
 // each column the images are taken from the bottom up — the order of the figure's arrows.
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "actionpool/hal/sensors.hpp"
 #include "actionpool/hal/wall_plane.hpp"
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::utasks {
 
@@ -38,7 +37,7 @@ struct WallShots {
 };
 
 // Errors (Recoverable) name the bad parameter: overlaps outside [0, 0.9], non-positive distance or zoom.
-std::variant<WallShots, proto::Error> compute_wall_shots(const hal::WallPlane& wall, const WallShotParams& params,
-                                                         const hal::CameraGeometry& camera);
+proto::Result<WallShots> compute_wall_shots(const hal::WallPlane& wall, const WallShotParams& params,
+                                            const hal::CameraGeometry& camera);
 
 }  // namespace actionpool::utasks

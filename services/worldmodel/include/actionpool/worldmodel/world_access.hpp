@@ -20,7 +20,7 @@ class WorldModelAccess final : public hal::WorldAccess {
 
   std::optional<hal::ObjectInfo> object(Id id) const override;
   std::vector<hal::ObjectInfo> by_class(std::string_view cls) const override;
-  std::optional<proto::Error> store_texture(Id id, const hal::Image& image, bool front = true) override;
+  proto::Status store_texture(Id id, const hal::Image& image, bool front = true) override;
 
   static hal::ObjectInfo info(const Object& object, double now);
 
