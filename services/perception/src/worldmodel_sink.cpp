@@ -73,7 +73,7 @@ std::variant<Id, proto::Error> WorldModelSink::resolve(const ObjectObservation& 
   if (obs.object_id) return *obs.object_id;
   if (auto it = keys_.find(obs.track_key); it != keys_.end()) return it->second;
   auto found = model_.by_name(obs.track_key);
-  if (!found) return wm::to_proto(found.error(), "world-model sink");
+  if (!found.ok()) return proto::with_source(found.error(), "world-model sink");
   for (const auto& o : *found)
     if (o.cls == obs.cls) return keys_[obs.track_key] = o.id;
   if (obs.evidence != Evidence::Detected)
@@ -87,7 +87,7 @@ std::variant<Id, proto::Error> WorldModelSink::resolve(const ObjectObservation& 
   o.existence = std::clamp(obs.existence, 0.001, 0.999);
   if (obs.cls == "human") o.shape = "cylinder";
   auto r = model_.create(o);
-  if (!r) return wm::to_proto(r.error(), "world-model sink");
+  if (!r.ok()) return proto::with_source(r.error(), "world-model sink");
   *created = true;
   ++created_;
   return keys_[obs.track_key] = r->id;
@@ -108,7 +108,7 @@ ObserveResult WorldModelSink::observe(const ObjectObservation& obs) {
   }
 
   wm::Observation w = measurement(object, obs);
-  if (auto e = wm::validate(w)) return wm::to_proto(*e, "world-model sink");
+  if (auto valid = wm::validate(w); !valid.ok()) return proto::with_source(valid.error(), "world-model sink");
   batch_.push_back(std::move(w));
   return object;
 }
@@ -120,8 +120,8 @@ std::optional<proto::Error> WorldModelSink::flush() {
     std::vector<wm::Observation> sent = std::move(batch_);
     batch_.clear();
     auto r = model_.observe(sent, options_.durable);
-    if (!r) {
-      first = wm::to_proto(r.error(), "world-model sink");
+    if (!r.ok()) {
+      first = proto::with_source(r.error(), "world-model sink");
     } else if (!r->rejected.empty()) {
       const auto& [index, err] = r->rejected.front();
       first = sink_error(std::to_string(r->rejected.size()) + " of " + std::to_string(n) +
@@ -139,8 +139,8 @@ std::optional<proto::Error> WorldModelSink::flush() {
       if (o.node != wm::kWorldId) return;  // see below: fused in its parent's frame instead
       set_world_estimate(o, obs);
     });
-    if (!r) {
-      if (!first) first = wm::to_proto(r.error(), "world-model sink");
+    if (!r.ok()) {
+      if (!first) first = proto::with_source(r.error(), "world-model sink");
       continue;
     }
     // An object under another parent cannot take a world-frame pose as its local one: the
@@ -149,7 +149,7 @@ std::optional<proto::Error> WorldModelSink::flush() {
   }
   if (!fallback.empty()) {
     auto r = model_.observe(fallback, options_.durable);
-    if (!r && !first) first = wm::to_proto(r.error(), "world-model sink");
+    if (!r.ok() && !first) first = proto::with_source(r.error(), "world-model sink");
   }
   return first;
 }
@@ -174,8 +174,9 @@ std::optional<proto::Error> WorldModelSink::store_texture(const TextureObservati
       img = smaller;
     }
   }
-  if (auto e = model_.set_picture(tex.object_id, tex.front ? wm::PictureSide::Front : wm::PictureSide::Back, bytes))
-    return wm::to_proto(*e, "world-model sink");
+  if (auto stored = model_.set_picture(tex.object_id, tex.front ? wm::PictureSide::Front : wm::PictureSide::Back, bytes);
+      !stored.ok())
+    return proto::with_source(stored.error(), "world-model sink");
   return std::nullopt;
 }
 

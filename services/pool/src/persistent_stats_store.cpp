@@ -10,11 +10,11 @@ worldmodel::LearnedStat to_db(const engine::RunningStat& s) { return {s.mean, s.
 worldmodel::Result<std::unique_ptr<PersistentStatsStore>> PersistentStatsStore::open(const std::string& database_url,
                                                                                     ErrorSink on_error) {
   auto db = worldmodel::PgStatsStore::open(database_url);
-  if (!db) return db.error();
+  if (!db.ok()) return db.error();
   auto plans = db->load_all(worldmodel::StatScope::Action);
-  if (!plans) return plans.error();
+  if (!plans.ok()) return plans.error();
   auto reservations = db->load_all(worldmodel::StatScope::Resource);
-  if (!reservations) return reservations.error();
+  if (!reservations.ok()) return reservations.error();
   std::unique_ptr<PersistentStatsStore> store(new PersistentStatsStore(std::move(db).value(), std::move(on_error)));
   for (const auto& [key, s] : plans.value()) store->plan_[key] = from_db(s);
   for (const auto& [key, s] : reservations.value()) store->reservation_[key] = from_db(s);
@@ -49,11 +49,11 @@ void PersistentStatsStore::put_reservation_time(const std::string& resource, con
 void PersistentStatsStore::put(worldmodel::StatScope scope, const std::string& key, const engine::RunningStat& stat) {
   std::lock_guard lock(mu_);
   (scope == worldmodel::StatScope::Action ? plan_ : reservation_)[key] = stat;
-  if (auto err = db_.save(scope, key, to_db(stat))) {
+  if (auto saved = db_.save(scope, key, to_db(stat)); !saved.ok()) {
     ++failed_writes_;
     if (on_error_) {
-      on_error_(worldmodel::to_proto(*err, "learned statistics of " + std::string(worldmodel::to_string(scope)) +
-                                               " '" + key + "'"));
+      on_error_(proto::with_source(saved.error(), "learned statistics of " + std::string(worldmodel::to_string(scope)) +
+                                                      " '" + key + "'"));
     }
   }
 }

@@ -29,7 +29,7 @@ struct ChangeFeed::Impl {
       pqxx::work w(*conn);
       auto r = changes_after(w, last, 10000);
       w.commit();
-      if (r && !r->empty()) last = r->back().seq;
+      if (r.ok() && !r->empty()) last = r->back().seq;
       return r;
     } catch (const std::exception& e) {
       return db_error(e, "reading world-model changes");
@@ -44,7 +44,7 @@ ChangeFeed::~ChangeFeed() = default;
 
 Result<ChangeFeed> ChangeFeed::open(const std::string& url, std::int64_t after_seq) {
   auto c = connect(url, true);
-  if (!c) return c.error();
+  if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
   impl->last = after_seq;
@@ -58,7 +58,7 @@ Result<ChangeFeed> ChangeFeed::open(const std::string& url, std::int64_t after_s
 
 Result<std::vector<Change>> ChangeFeed::next(std::chrono::milliseconds timeout) {
   auto r = impl_->read();
-  if (!r || !r->empty()) return r;
+  if (!r.ok() || !r->empty()) return r;
   auto deadline = std::chrono::steady_clock::now() + timeout;
   try {
     impl_->woken = false;

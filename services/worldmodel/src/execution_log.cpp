@@ -21,20 +21,20 @@ ExecutionLog::~ExecutionLog() = default;
 
 Result<ExecutionLog> ExecutionLog::open(const std::string& url) {
   auto c = connect(url, true);
-  if (!c) return c.error();
+  if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
   return ExecutionLog(std::move(impl));
 }
 
 Result<std::int64_t> ExecutionLog::append(const LogEntry& e) {
-  if (!std::isfinite(e.time)) return Error{ErrorCode::InvalidArgument, "execution log: time is not finite"};
-  if (e.resource.empty()) return Error{ErrorCode::InvalidArgument, "execution log: resource is empty"};
+  if (!std::isfinite(e.time)) return make_error(ErrorCode::InvalidArgument, "execution log: time is not finite");
+  if (e.resource.empty()) return make_error(ErrorCode::InvalidArgument, "execution log: resource is empty");
   if (e.event.empty() || e.event.size() > 200)
-    return Error{ErrorCode::InvalidArgument, "execution log: event must have 1 to 200 characters"};
+    return make_error(ErrorCode::InvalidArgument, "execution log: event must have 1 to 200 characters");
   auto detail_json = nlohmann::json::parse(e.detail, nullptr, false);
   if (detail_json.is_discarded() || !detail_json.is_object())
-    return Error{ErrorCode::InvalidArgument, "execution log: detail is not a JSON object"};
+    return make_error(ErrorCode::InvalidArgument, "execution log: detail is not a JSON object");
   try {
     pqxx::work w(*impl_->conn);
     auto r = w.exec_params1(

@@ -55,8 +55,8 @@ Result<MigrationReport> migrate_on(pqxx::connection& c) {
       std::string sum = fnv1a(m.sql);
       if (auto it = applied.find(version); it != applied.end()) {
         if (it->second != sum)
-          return Error{ErrorCode::Database, "migration " + std::string(m.file) +
-                                                " was changed after it was applied; add a new migration instead"};
+          return unavailable("migration " + std::string(m.file) +
+                             " was changed after it was applied; add a new migration instead");
         continue;
       }
       pqxx::work w(c);

@@ -11,7 +11,7 @@ namespace actionpool::worldmodel {
 namespace {
 constexpr std::array<std::string_view, 6> kShapeNames{"cube", "box", "ball", "cone", "plane", "cylinder"};
 
-Error invalid(std::string message) { return Error{ErrorCode::InvalidArgument, std::move(message)}; }
+Error invalid(std::string message) { return make_error(ErrorCode::InvalidArgument, std::move(message)); }
 
 std::string num(double v) {
   if (std::isnan(v)) return "NaN";
@@ -61,7 +61,7 @@ Status validate(const Object& o) {
   if (o.associations.size() > 32) return invalid("more than 32 associations");
   if (!detail::is_covariance(detail::position_cov(o.place_var)))
     return invalid("the position covariance (placeX_var .. placeYZ_var) is not positive semi-definite");
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace actionpool::worldmodel

@@ -11,12 +11,12 @@ namespace actionpool::worldmodel {
 using namespace detail;
 
 namespace {
-Error invalid(std::string message) { return Error{ErrorCode::InvalidArgument, "observation: " + std::move(message)}; }
+Error invalid(std::string message) { return make_error(ErrorCode::InvalidArgument, "observation: " + std::move(message)); }
 
 Status check_gaussian(const char* what, const Gaussian1& g) {
   if (!std::isfinite(g.mean)) return invalid(std::string(what) + " mean is not a finite number");
   if (!std::isfinite(g.var) || g.var < 0) return invalid(std::string(what) + " variance must be a finite number >= 0");
-  return std::nullopt;
+  return {};
 }
 }  // namespace
 
@@ -36,13 +36,13 @@ Status validate(const Observation& o) {
     if (o.position->frame < 0) return invalid("position frame is not an object id");
   }
   if (o.heading)
-    if (auto e = check_gaussian("heading", *o.heading)) return e;
+    if (auto e = check_gaussian("heading", *o.heading); !e.ok()) return e;
   if (o.size) {
-    if (auto e = check_gaussian("size", *o.size)) return e;
+    if (auto e = check_gaussian("size", *o.size); !e.ok()) return e;
     if (o.size->mean < 0) return invalid("size is negative");
   }
   if (o.colour) {
-    if (auto e = check_gaussian("colour", *o.colour)) return e;
+    if (auto e = check_gaussian("colour", *o.colour); !e.ok()) return e;
     if (o.colour->mean < 0 || o.colour->mean > 1) return invalid("colour (hue) must be in [0, 1]");
   }
   if (o.velocity) {
@@ -52,7 +52,7 @@ Status validate(const Observation& o) {
   }
   if (!o.detected && (o.position || o.heading || o.size || o.colour || o.velocity))
     return invalid("a miss (detected = false) carries no measurement");
-  return std::nullopt;
+  return {};
 }
 
 Gaussian3 fuse(const Gaussian3& prior, const Gaussian3& measurement) {

@@ -27,10 +27,10 @@ struct ObservationWriter::Impl {
 
 void ObservationWriter::Impl::write(std::vector<Observation>& batch) {
   auto r = model->observe(std::span<const Observation>(batch), opt.durable);
-  if (!r && r.error().code == ErrorCode::Database) r = model->observe(std::span<const Observation>(batch), opt.durable);  // once more: the connection may have been re-established
+  if (!r.ok() && r.error().code == ErrorCode::Unavailable) r = model->observe(std::span<const Observation>(batch), opt.durable);  // once more: the connection may have been re-established
   std::lock_guard lk(m);
   ++stats.batches;
-  if (!r) {
+  if (!r.ok()) {
     stats.rejected += batch.size();
     stats.last_error = r.error();
     if (!pending_error) pending_error = r.error();
@@ -77,9 +77,9 @@ void ObservationWriter::Impl::run() {
 ObservationWriter::ObservationWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 Result<std::unique_ptr<ObservationWriter>> ObservationWriter::start(const std::string& url, Options options) {
-  if (options.max_batch == 0) return Error{ErrorCode::InvalidArgument, "observation writer: max_batch must be >= 1"};
+  if (options.max_batch == 0) return make_error(ErrorCode::InvalidArgument, "observation writer: max_batch must be >= 1");
   auto model = WorldModel::open(url, options.model);
-  if (!model) return model.error();
+  if (!model.ok()) return model.error();
   auto impl = std::make_unique<Impl>();
   impl->opt = std::move(options);
   impl->model.emplace(std::move(model.value()));
@@ -99,15 +99,15 @@ ObservationWriter::~ObservationWriter() {
 
 Status ObservationWriter::submit(Observation observation) {
   std::lock_guard lk(impl_->m);
-  if (impl_->stopping) return Error{ErrorCode::Conflict, "observation writer is stopping"};
+  if (impl_->stopping) return make_error(ErrorCode::Conflict, "observation writer is stopping");
   if (impl_->queue.size() >= impl_->opt.max_queue)
-    return Error{ErrorCode::Conflict, "observation writer queue is full (" + std::to_string(impl_->opt.max_queue) +
-                                          " observations); the database cannot keep up"};
+    return make_error(ErrorCode::Conflict, "observation writer queue is full (" + std::to_string(impl_->opt.max_queue) +
+                                               " observations); the database cannot keep up");
   impl_->queue.push_back(std::move(observation));
   ++impl_->submitted;
   ++impl_->stats.submitted;
   if (impl_->queue.size() == 1 || impl_->queue.size() >= impl_->opt.max_batch) impl_->wake.notify_one();
-  return std::nullopt;
+  return {};
 }
 
 Status ObservationWriter::flush() {
@@ -116,7 +116,8 @@ Status ObservationWriter::flush() {
   impl_->flush_target = std::max(impl_->flush_target, target);
   impl_->wake.notify_one();
   impl_->done.wait(lk, [&] { return impl_->processed >= target; });
-  return std::exchange(impl_->pending_error, std::nullopt);
+  if (auto first = std::exchange(impl_->pending_error, std::nullopt)) return *first;
+  return {};
 }
 
 ObservationWriter::Stats ObservationWriter::stats() const {

@@ -14,7 +14,7 @@ Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool m
   }
   if (migrate_schema) {
     auto m = migrate_on(*c);
-    if (!m) return m.error();
+    if (!m.ok()) return m.error();
   }
   return c;
 }
@@ -27,9 +27,13 @@ Error db_error(const std::exception& e, std::string_view doing) {
     // Class 23: integrity constraint violation; 22: data exception. The library validates first,
     // so these mean input it did not foresee: still the caller's input.
     if (state.rfind("23", 0) == 0 || state.rfind("22", 0) == 0)
-      return Error{ErrorCode::InvalidArgument, std::string(doing) + ": refused by the database: " + what};
+      return make_error(ErrorCode::InvalidArgument, std::string(doing) + ": refused by the database: " + what);
   }
-  return Error{ErrorCode::Database, std::string(doing) + ": " + what};
+  return unavailable(std::string(doing) + ": " + what);
+}
+
+Error unavailable(std::string message) {
+  return Error{std::move(message), proto::Severity::Recoverable, {}, ErrorCode::Unavailable};
 }
 
 namespace {

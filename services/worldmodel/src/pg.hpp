@@ -27,6 +27,8 @@ Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool m
 
 // What a database exception means for the caller, with what we were doing.
 Error db_error(const std::exception& e, std::string_view doing);
+// The database is down or refused (Unavailable): worth retrying once a user fixed it, so Recoverable.
+Error unavailable(std::string message);
 
 // SELECT list matching parse_object().
 extern const std::string kObjectSelect;

@@ -19,13 +19,13 @@ std::string_view file_extension(PictureFormat f) { return f == PictureFormat::Pn
 std::string_view to_string(PictureSide s) { return s == PictureSide::Front ? "pic_front" : "pic_back"; }
 
 Status check_picture(std::span<const std::uint8_t> bytes, std::size_t max_bytes) {
-  if (bytes.empty()) return Error{ErrorCode::InvalidArgument, "picture is empty"};
+  if (bytes.empty()) return make_error(ErrorCode::InvalidArgument, "picture is empty");
   if (bytes.size() > max_bytes)
-    return Error{ErrorCode::InvalidArgument, "picture has " + std::to_string(bytes.size()) + " bytes, more than the limit of " +
-                                                 std::to_string(max_bytes)};
+    return make_error(ErrorCode::InvalidArgument, "picture has " + std::to_string(bytes.size()) + " bytes, more than the limit of " +
+                                                      std::to_string(max_bytes));
   if (!detect_picture_format(bytes))
-    return Error{ErrorCode::InvalidArgument, "picture is neither JPEG nor PNG (unknown magic bytes)"};
-  return std::nullopt;
+    return make_error(ErrorCode::InvalidArgument, "picture is neither JPEG nor PNG (unknown magic bytes)");
+  return {};
 }
 
 }  // namespace actionpool::worldmodel

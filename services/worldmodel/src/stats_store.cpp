@@ -21,7 +21,7 @@ PgStatsStore::~PgStatsStore() = default;
 
 Result<PgStatsStore> PgStatsStore::open(const std::string& url) {
   auto c = connect(url, true);
-  if (!c) return c.error();
+  if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
   return PgStatsStore(std::move(impl));
@@ -54,11 +54,11 @@ Result<std::map<std::string, LearnedStat>> PgStatsStore::load_all(StatScope scop
 }
 
 Status PgStatsStore::save(StatScope scope, std::string_view key, const LearnedStat& s) {
-  if (key.empty() || key.size() > 500) return Error{ErrorCode::InvalidArgument, "statistics key must have 1 to 500 characters"};
-  if (!std::isfinite(s.mean)) return Error{ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': mean is not finite"};
+  if (key.empty() || key.size() > 500) return make_error(ErrorCode::InvalidArgument, "statistics key must have 1 to 500 characters");
+  if (!std::isfinite(s.mean)) return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': mean is not finite");
   if (!std::isfinite(s.variance) || s.variance < 0)
-    return Error{ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': variance must be finite and >= 0"};
-  if (s.count < 0) return Error{ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': count is negative"};
+    return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': variance must be finite and >= 0");
+  if (s.count < 0) return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': count is negative");
   try {
     pqxx::work w(*impl_->conn);
     w.exec_params(
@@ -67,7 +67,7 @@ Status PgStatsStore::save(StatScope scope, std::string_view key, const LearnedSt
         " count = EXCLUDED.count, updated_at = now()",
         std::string(to_string(scope)), std::string(key), s.mean, s.variance, s.count);
     w.commit();
-    return std::nullopt;
+    return {};
   } catch (const std::exception& e) {
     return db_error(e, "saving learned statistics");
   }
@@ -79,7 +79,7 @@ Status PgStatsStore::erase(StatScope scope, std::string_view key) {
     w.exec_params("DELETE FROM learned_stats WHERE scope = $1 AND key = $2", std::string(to_string(scope)),
                   std::string(key));
     w.commit();
-    return std::nullopt;
+    return {};
   } catch (const std::exception& e) {
     return db_error(e, "erasing learned statistics");
   }

@@ -7,7 +7,7 @@ namespace actionpool::worldmodel {
 
 Result<std::unique_ptr<WorldModelAccess>> WorldModelAccess::open(const std::string& url, WorldModel::Options options) {
   auto m = WorldModel::open(url, std::move(options));
-  if (!m) return m.error();
+  if (!m.ok()) return m.error();
   return std::make_unique<WorldModelAccess>(std::move(m.value()));
 }
 
@@ -31,7 +31,7 @@ hal::ObjectInfo WorldModelAccess::info(const Object& o, double now) {
 std::optional<hal::ObjectInfo> WorldModelAccess::object(Id id) const {
   std::lock_guard lk(mutex_);
   auto o = model_.get(id);
-  if (!o) return std::nullopt;
+  if (!o.ok()) return std::nullopt;
   return info(*o, model_.now());
 }
 
@@ -39,7 +39,7 @@ std::vector<hal::ObjectInfo> WorldModelAccess::by_class(std::string_view cls) co
   std::lock_guard lk(mutex_);
   std::vector<hal::ObjectInfo> out;
   auto r = model_.by_class(cls);
-  if (!r) return out;
+  if (!r.ok()) return out;
   double now = model_.now();
   for (const Object& o : *r) out.push_back(info(o, now));
   return out;
@@ -48,17 +48,17 @@ std::vector<hal::ObjectInfo> WorldModelAccess::by_class(std::string_view cls) co
 proto::Status WorldModelAccess::store_texture(Id id, const hal::Image& image, bool front) {
   std::lock_guard lk(mutex_);
   auto jpeg = encode_jpeg(image, model_.options().max_picture_bytes);
-  if (!jpeg) return to_proto(jpeg.error(), "world model: texture of object " + std::to_string(id));
-  if (auto e = model_.set_picture(id, front ? PictureSide::Front : PictureSide::Back, *jpeg))
-    return to_proto(*e, "world model: texture of object " + std::to_string(id));
+  if (!jpeg.ok()) return proto::with_source(jpeg.error(), "world model: texture of object " + std::to_string(id));
+  if (auto e = model_.set_picture(id, front ? PictureSide::Front : PictureSide::Back, *jpeg); !e.ok())
+    return proto::with_source(e.error(), "world model: texture of object " + std::to_string(id));
   return {};
 }
 
 Result<std::vector<std::uint8_t>> encode_jpeg(const hal::Image& image, std::size_t max_bytes) {
   if (image.width <= 0 || image.height <= 0 ||
       image.bgr.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
-    return Error{ErrorCode::InvalidArgument, "image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                                                 " but has " + std::to_string(image.bgr.size()) + " bytes of BGR"};
+    return make_error(ErrorCode::InvalidArgument, "image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                                      " but has " + std::to_string(image.bgr.size()) + " bytes of BGR");
   cv::Mat mat(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.bgr.data()));
   std::vector<std::uint8_t> out;
   for (int halvings = 0; halvings < 8; ++halvings) {
@@ -71,7 +71,7 @@ Result<std::vector<std::uint8_t>> encode_jpeg(const hal::Image& image, std::size
     cv::resize(mat, half, cv::Size(mat.cols / 2, mat.rows / 2), 0, 0, cv::INTER_AREA);
     mat = half;
   }
-  return Error{ErrorCode::InvalidArgument, "image does not fit in " + std::to_string(max_bytes) + " bytes as JPEG"};
+  return make_error(ErrorCode::InvalidArgument, "image does not fit in " + std::to_string(max_bytes) + " bytes as JPEG");
 }
 
 }  // namespace actionpool::worldmodel

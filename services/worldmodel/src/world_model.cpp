@@ -18,9 +18,9 @@ using namespace detail;
 
 namespace {
 
-Error not_found(Id id) { return Error{ErrorCode::NotFound, "object " + std::to_string(id) + " does not exist"}; }
-Error invalid(std::string m) { return Error{ErrorCode::InvalidArgument, std::move(m)}; }
-Error conflict(std::string m) { return Error{ErrorCode::Conflict, std::move(m)}; }
+Error not_found(Id id) { return make_error(ErrorCode::NotFound, "object " + std::to_string(id) + " does not exist"); }
+Error invalid(std::string m) { return make_error(ErrorCode::InvalidArgument, std::move(m)); }
+Error conflict(std::string m) { return make_error(ErrorCode::Conflict, std::move(m)); }
 
 double system_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -178,7 +178,7 @@ WorldModel::~WorldModel() = default;
 
 Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
   auto c = connect(url, options.migrate);
-  if (!c) return c.error();
+  if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
   impl->opt = std::move(options);
@@ -219,7 +219,7 @@ const WorldModel::Options& WorldModel::options() const { return impl_->opt; }
 
 Result<Object> WorldModel::create(const Object& in) {
   auto r = create_all(std::span<const Object>(&in, 1));
-  if (!r) return r.error();
+  if (!r.ok()) return r.error();
   return std::move(r->front());
 }
 
@@ -232,7 +232,7 @@ Result<std::vector<Object>> WorldModel::create_all(std::span<const Object> batch
       Object& o = objs[i];
       if (o.time == 0) o.time = now();
       if (o.id == kRobotId) return conflict(which(i) + "object id 1 is reserved for the robot (0 = world)");
-      if (auto e = validate(o)) return Error{e->code, which(i) + e->message};
+      if (auto e = validate(o); !e.ok()) return make_error(e.error().code, which(i) + e.error().message);
       if (o.id != 0 && !explicit_ids.insert(o.id).second)
         return conflict(which(i) + "object id " + std::to_string(o.id) + " appears twice");
     }
@@ -296,14 +296,14 @@ Result<Object> WorldModel::Impl::modify(Id id, std::string_view doing,
     auto cur = load_one(tx.w, id);
     if (!cur) return not_found(id);
     Object o = *cur;
-    if (auto e = change(o, tx.w)) return *e;
+    if (auto e = change(o, tx.w); !e.ok()) return e.error();
     if (o.id != id)
       return invalid("an update cannot change the id (" + std::to_string(id) + " -> " + std::to_string(o.id) + ")");
     o.version = cur->version + 1;
     o.world = cur->world;
     o.has_pic_front = cur->has_pic_front;
     o.has_pic_back = cur->has_pic_back;
-    if (auto e = validate(o)) return *e;
+    if (auto e = validate(o); !e.ok()) return e.error();
     if (o.node != cur->node) {
       if (!load_one(tx.w, o.node)) return invalid("parent node " + std::to_string(o.node) + " does not exist");
       auto up = ancestors(tx.w, o.node);
@@ -320,7 +320,7 @@ Result<Object> WorldModel::Impl::modify(Id id, std::string_view doing,
 Result<Object> WorldModel::update(Id id, const std::function<void(Object&)>& edit) {
   return impl_->modify(id, "updating object " + std::to_string(id), [&](Object& o, pqxx::work&) -> Status {
     edit(o);
-    return std::nullopt;
+    return {};
   });
 }
 
@@ -336,7 +336,7 @@ Result<Object> WorldModel::reparent(Id id, Id new_parent, bool keep_world_pose) 
       o.place_var = with_position_cov(o.place_var, r * position_cov(o.place_var) * r.transpose());
     }
     o.node = new_parent;
-    return std::nullopt;
+    return {};
   });
 }
 
@@ -357,7 +357,7 @@ Status WorldModel::remove(Id id, RemoveMode mode) {
     tx.w.exec_params("DELETE FROM objects WHERE id = ANY($1::bigint[])", id_array(ids));
     for (const Object& o : below) tx.changed(o.id, ChangeKind::Deleted, o.version + 1);
     tx.commit();
-    return std::nullopt;
+    return {};
   });
 }
 
@@ -417,8 +417,9 @@ Result<std::int64_t> WorldModel::count() {
 // ---- pictures -----------------------------------------------------------------------------------
 
 Status WorldModel::set_picture(Id id, PictureSide side, std::span<const std::uint8_t> bytes) {
-  if (auto e = check_picture(bytes, impl_->opt.max_picture_bytes)) {
-    e->message = std::string(to_string(side)) + " of object " + std::to_string(id) + ": " + e->message;
+  if (auto checked = check_picture(bytes, impl_->opt.max_picture_bytes); !checked.ok()) {
+    Error e = checked.error();
+    e.message = std::string(to_string(side)) + " of object " + std::to_string(id) + ": " + e.message;
     return e;
   }
   return guard("storing a picture", [&]() -> Status {
@@ -429,7 +430,7 @@ Status WorldModel::set_picture(Id id, PictureSide side, std::span<const std::uin
     if (r.empty()) return not_found(id);
     tx.changed(id, ChangeKind::Updated, r[0][0].as<std::int64_t>());
     tx.commit();
-    return std::nullopt;
+    return {};
   });
 }
 
@@ -442,7 +443,7 @@ Status WorldModel::clear_picture(Id id, PictureSide side) {
     if (r.empty()) return not_found(id);
     tx.changed(id, ChangeKind::Updated, r[0][0].as<std::int64_t>());
     tx.commit();
-    return std::nullopt;
+    return {};
   });
 }
 
@@ -452,7 +453,7 @@ Result<Picture> WorldModel::picture(Id id, PictureSide side) {
     auto r = w.exec_params(std::string("SELECT ") + picture_column(side) + " FROM objects WHERE id = $1", id);
     if (r.empty()) return not_found(id);
     if (r[0][0].is_null())
-      return Error{ErrorCode::NotFound, "object " + std::to_string(id) + " has no " + std::string(to_string(side))};
+      return make_error(ErrorCode::NotFound, "object " + std::to_string(id) + " has no " + std::string(to_string(side)));
     pqxx::binarystring b(r[0][0]);
     Picture p;
     p.bytes.assign(b.data(), b.data() + b.size());
@@ -547,8 +548,8 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
     std::vector<std::size_t> valid;
     std::set<Id> targets;
     for (std::size_t i = 0; i < batch.size(); ++i) {
-      if (auto e = validate(batch[i])) {
-        result.rejected.emplace_back(i, *e);
+      if (auto e = validate(batch[i]); !e.ok()) {
+        result.rejected.emplace_back(i, e.error());
         continue;
       }
       if (batch[i].position && batch[i].position->frame == batch[i].object) {
@@ -598,9 +599,9 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
       ++result.applied;
     }
     for (auto& [id, o] : changed)
-      if (auto e = validate(o))  // cannot happen with valid inputs; never write a bad row
-        return Error{ErrorCode::InvalidArgument, "fusing observations of object " + std::to_string(id) +
-                                                     " gave an invalid object: " + e->message};
+      if (auto e = validate(o); !e.ok())  // cannot happen with valid inputs; never write a bad row
+        return make_error(ErrorCode::InvalidArgument, "fusing observations of object " + std::to_string(id) +
+                                                          " gave an invalid object: " + e.error().message);
     if (!changed.empty()) commit_objects(tx, std::move(changed), {});
     tx.commit();
     std::sort(result.rejected.begin(), result.rejected.end(),
@@ -611,7 +612,7 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
 
 Result<Object> WorldModel::observe(const Observation& observation) {
   auto r = observe(std::span<const Observation>(&observation, 1), true);
-  if (!r) return r.error();
+  if (!r.ok()) return r.error();
   if (!r->rejected.empty()) return r->rejected.front().second;
   return get(observation.object);
 }
@@ -636,8 +637,8 @@ Result<std::vector<Change>> changes_after(pqxx::work& w, std::int64_t after, std
   auto head = w.exec1("SELECT (SELECT seq FROM wm_state), (SELECT min(seq) FROM wm_changes)");
   std::int64_t last = head[0].as<std::int64_t>();
   if (last > after && (head[1].is_null() || head[1].as<std::int64_t>() > after + 1))
-    return Error{ErrorCode::Conflict, "changes after " + std::to_string(after) +
-                                          " were pruned; take a snapshot and continue from its sequence number"};
+    return make_error(ErrorCode::Conflict, "changes after " + std::to_string(after) +
+                                               " were pruned; take a snapshot and continue from its sequence number");
   std::vector<Change> out;
   for (const auto& row : w.exec_params(
            "SELECT seq, object_id, kind, version FROM wm_changes WHERE seq > $1 ORDER BY seq LIMIT $2", after,
@@ -695,7 +696,7 @@ Status WorldModel::prune_changes(std::int64_t up_to_seq) {
     pqxx::work w(*impl_->conn);
     w.exec_params("DELETE FROM wm_changes WHERE seq <= $1", up_to_seq);
     w.commit();
-    return std::nullopt;
+    return {};
   });
 }
 

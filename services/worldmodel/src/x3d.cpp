@@ -237,17 +237,17 @@ Status write_x3d(const std::filesystem::path& path, const Snapshot& snapshot, co
   std::error_code ec;
   auto dir = path.parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-  if (ec) return Error{ErrorCode::InvalidArgument, "cannot create " + dir.string() + ": " + ec.message()};
+  if (ec) return make_error(ErrorCode::InvalidArgument, "cannot create " + dir.string() + ": " + ec.message());
   auto write = [](const std::filesystem::path& p, const char* data, std::size_t n) -> Status {
     std::ofstream f(p, std::ios::binary | std::ios::trunc);
     if (!f.write(data, static_cast<std::streamsize>(n)) || !f.flush())
-      return Error{ErrorCode::InvalidArgument, "cannot write " + p.string()};
-    return std::nullopt;
+      return make_error(ErrorCode::InvalidArgument, "cannot write " + p.string());
+    return {};
   };
-  if (auto e = write(path, doc.xml.data(), doc.xml.size())) return e;
+  if (auto e = write(path, doc.xml.data(), doc.xml.size()); !e.ok()) return e;
   for (const auto& [name, bytes] : doc.files)
-    if (auto e = write(dir / name, reinterpret_cast<const char*>(bytes.data()), bytes.size())) return e;
-  return std::nullopt;
+    if (auto e = write(dir / name, reinterpret_cast<const char*>(bytes.data()), bytes.size()); !e.ok()) return e;
+  return {};
 }
 
 }  // namespace actionpool::worldmodel

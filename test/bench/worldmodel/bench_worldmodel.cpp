@@ -21,7 +21,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 template <class T>
 T must(wm::Result<T> r, const char* what) {
-  if (!r) {
+  if (!r.ok()) {
     std::fprintf(stderr, "%s: %s\n", what, r.error().message.c_str());
     std::exit(1);
   }
@@ -53,10 +53,10 @@ void bench_writes(const std::string& url, bool durable) {
     o.position = wm::PositionMeasurement{
         wm::Gaussian3{{1 + noise(rng), 2 + noise(rng), 0}, {0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.01}}, wm::kWorldId};
     o.velocity = wm::Velocity{0.3, 0, 0, 0};
-    while (auto e = writer->submit(o)) writer->flush();  // queue full: let the writer catch up
+    while (!writer->submit(o).ok()) static_cast<void>(writer->flush());  // queue full: let the writer catch up
   }
-  if (auto e = writer->flush()) {
-    std::fprintf(stderr, "flush: %s\n", e->message.c_str());
+  if (auto e = writer->flush(); !e.ok()) {
+    std::fprintf(stderr, "flush: %s\n", e.error().message.c_str());
     std::exit(1);
   }
   double dt = seconds_since(t0);

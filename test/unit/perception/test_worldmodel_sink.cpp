@@ -29,7 +29,7 @@ struct Fixture {
     wm::WorldModel::Options o;
     o.clock = [this] { return clock; };
     auto m = wm::WorldModel::open(db.url(), o);
-    if (!m) FAIL("opening the world model: " << m.error().message);
+    if (!m.ok()) FAIL("opening the world model: " << m.error().message);
     return std::move(m.value());
   }
 };
@@ -57,7 +57,7 @@ TEST_CASE("the pose forwarder updates the robot object") {
   REQUIRE_FALSE(pose.step(101));
   CHECK(sink.pending() == 0);  // flushed with the frame
   auto robot = f.model.get(hal::kRobotId);
-  REQUIRE(robot);
+  REQUIRE(robot.ok());
   // The localisation estimate replaces the stored pose (it is a filter's output, not a raw measurement).
   CHECK(robot->place_var.x == doctest::Approx(0.01));
   CHECK(robot->world.pose.x == doctest::Approx(2.0).epsilon(0.01));
@@ -85,7 +85,7 @@ TEST_CASE("a tracked human becomes a human object that follows the track") {
     REQUIRE_MESSAGE(!e, (e ? e->message : ""));
   }
   auto humans = f.model.by_class("human");
-  REQUIRE(humans);
+  REQUIRE(humans.ok());
   REQUIRE(humans->size() == 1);
   const auto& h = humans->front();
   CHECK(h.name.rfind("laser_humans/", 0) == 0);
@@ -120,7 +120,7 @@ TEST_CASE("a stitched wall image becomes the wall's front picture") {
   wall.node = wm::kWorldId;
   wall.shape = "plane";
   auto created = f.model.create(wall);
-  REQUIRE(created);
+  REQUIRE(created.ok());
   WorldModelSink sink(f.model);
   TextureWriter writer(sink);
   cv::Mat img(300, 600, CV_8UC3);
@@ -137,7 +137,7 @@ TEST_CASE("a stitched wall image becomes the wall's front picture") {
   REQUIRE_MESSAGE(!e, (e ? e->message : ""));
   CHECK(writer.written() == 1);
   auto pic = f.model.picture(created->id, wm::PictureSide::Front);
-  REQUIRE(pic);
+  REQUIRE(pic.ok());
   CHECK(pic->format == wm::PictureFormat::Jpeg);
   CHECK(pic->bytes.size() <= wm::kMaxPictureBytes);
   const cv::Mat decoded = cv::imdecode(pic->bytes, cv::IMREAD_COLOR);
@@ -151,7 +151,7 @@ TEST_CASE("refused observations are errors naming the object; the rest is applie
   cup.name = "cup";
   cup.node = wm::kWorldId;  // pose unknown: variances 99.9
   auto created = f.model.create(cup);
-  REQUIRE(created);
+  REQUIRE(created.ok());
   WorldModelSink sink(f.model);
   ObjectObservation bad;
   bad.object_id = 999;
@@ -168,7 +168,7 @@ TEST_CASE("refused observations are errors naming the object; the rest is applie
   REQUIRE(e);
   CHECK(e->message.find("1 of 2 observations refused; first (object 999)") == 0);
   auto stored = f.model.get(created->id);
-  REQUIRE(stored);
+  REQUIRE(stored.ok());
   CHECK(stored->world.pose.x == doctest::Approx(1.5).epsilon(0.01));  // fused: the measurement dominates
 
   ObjectObservation nan = good;

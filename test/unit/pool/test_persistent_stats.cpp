@@ -83,7 +83,7 @@ int closed_port() {
 TEST_CASE("a database that cannot be reached is an error naming it, not a crash") {
   const std::string url = "postgresql://postgres@127.0.0.1:" + std::to_string(closed_port()) + "/nowhere?connect_timeout=2";
   auto r = pool::PersistentStatsStore::open(url);
-  REQUIRE_FALSE(r);
-  CHECK(r.error().code == worldmodel::ErrorCode::Database);
+  REQUIRE(!r.ok());
+  CHECK(r.error().code == worldmodel::ErrorCode::Unavailable);
   CHECK(r.error().message.find("connecting to the world-model database") != std::string::npos);
 }

@@ -9,8 +9,8 @@ TEST_CASE("every change gets the next sequence number with its kind and the obje
   WmFixture f("changes_seq");
   CHECK(f.model.sequence().value() == 0);
   auto a = f.make("a", 0, 1, 1);
-  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.name = "a2"; }));
-  REQUIRE(!f.model.remove(a.id));
+  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.name = "a2"; }).ok());
+  REQUIRE(f.model.remove(a.id).ok());
   auto c = f.model.changes_since(0).value();
   REQUIRE(c.size() == 3);
   CHECK(c[0].seq == 1);
@@ -25,7 +25,7 @@ TEST_CASE("every change gets the next sequence number with its kind and the obje
   CHECK(f.model.sequence().value() == 3);
 
   // Refused writes take no number.
-  CHECK(!f.model.update(a.id, [](wm::Object&) {}));
+  CHECK(!f.model.update(a.id, [](wm::Object&) {}).ok());
   CHECK(f.model.sequence().value() == 3);
 }
 
@@ -36,15 +36,15 @@ TEST_CASE("a late joiner takes a snapshot, then applies the changes after its se
   auto snap = f.model.snapshot().value();
   CHECK(snap.seq == 2);
   CHECK(snap.objects.size() == 4);
-  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.place.x = 5; }));
+  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.place.x = 5; }).ok());
   auto after = f.model.changes_since(snap.seq).value();
   REQUIRE(after.size() == 1);
   CHECK(after[0].object == b.id);
   CHECK(after[0].version == 2);
 
-  REQUIRE(!f.model.prune_changes(2));
+  REQUIRE(f.model.prune_changes(2).ok());
   auto behind = f.model.changes_since(0);
-  REQUIRE(!behind);
+  REQUIRE(!behind.ok());
   CHECK(behind.error().code == wm::ErrorCode::Conflict);
   CHECK(behind.error().message.find("were pruned; take a snapshot") != std::string::npos);
   CHECK(f.model.changes_since(2).value().size() == 1);
@@ -54,7 +54,7 @@ TEST_CASE("the change feed wakes on NOTIFY and returns every change of another c
   WmFixture f("changes_feed");
   auto feed = wm::ChangeFeed::open(f.db.url(), f.model.sequence().value()).value();
   auto none = feed.next(std::chrono::milliseconds(20));
-  REQUIRE(none);
+  REQUIRE(none.ok());
   CHECK(none->empty());
 
   const std::string url = f.db.url();
@@ -64,14 +64,14 @@ TEST_CASE("the change feed wakes on NOTIFY and returns every change of another c
     for (int i = 0; i < kWrites; ++i) {
       wm::Object o;
       o.node = 0;
-      REQUIRE(m.create(o));
+      REQUIRE(m.create(o).ok());
     }
   });
   std::vector<wm::Change> seen;
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (seen.size() < kWrites && std::chrono::steady_clock::now() < deadline) {
     auto r = feed.next(std::chrono::seconds(5));
-    REQUIRE_MESSAGE(r, r.error().message);
+    REQUIRE_MESSAGE(r.ok(), r.error().message);
     seen.insert(seen.end(), r->begin(), r->end());
   }
   writer.join();
@@ -90,11 +90,11 @@ TEST_CASE("old change records are pruned automatically beyond keep_changes") {
   auto m = wm::WorldModel::open(db.url(), opt).value();
   std::vector<wm::Object> many(2500);
   for (auto& o : many) o.node = 0;
-  REQUIRE(m.create_all(many));
+  REQUIRE(m.create_all(many).ok());
   CHECK(m.sequence().value() == 2500);
   CHECK(db.scalar("SELECT count(*) FROM wm_changes") == "1500");
   auto behind = m.changes_since(999);
-  REQUIRE(!behind);
+  REQUIRE(!behind.ok());
   CHECK(behind.error().code == wm::ErrorCode::Conflict);
   auto kept = m.changes_since(1000).value();
   REQUIRE(kept.size() == 1500);

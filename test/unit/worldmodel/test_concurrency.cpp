@@ -21,13 +21,13 @@ TEST_CASE("two concurrent writers (two threads, two connections) lose no update"
     auto m = wm::WorldModel::open(url).value();
     for (int i = 0; i < kEach; ++i) {
       auto r = m.update(counter.id, [](wm::Object& x) { *x.weight += 1; });
-      REQUIRE(r);
+      REQUIRE(r.ok());
       wm::Observation obs;
       obs.object = target.id;
       obs.time = 2000 + i;
       obs.sensor = wm::ExistenceModel{0.9, 0.1};
       obs.detected = (i + which) % 2 == 0;
-      REQUIRE(m.observe(obs));
+      REQUIRE(m.observe(obs).ok());
     }
   };
   std::thread a(worker, 0), b(worker, 1);
@@ -86,13 +86,13 @@ TEST_CASE("the observation writer batches commits and applies every observation 
       var_x[o.object] = g.var;
     }
     existence[o.object] = wm::update_existence(existence[o.object], o.detected, o.sensor);
-    REQUIRE(!writer->submit(o));
+    REQUIRE(writer->submit(o).ok());
   }
   wm::Observation unknown;
   unknown.object = 99999;
   unknown.time = 1;
-  REQUIRE(!writer->submit(unknown));
-  REQUIRE(!writer->flush());
+  REQUIRE(writer->submit(unknown).ok());
+  REQUIRE(writer->flush().ok());
   auto stats = writer->stats();
   CHECK(stats.submitted == kCount + 1);
   CHECK(stats.applied == kCount);

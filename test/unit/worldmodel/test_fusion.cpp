@@ -58,7 +58,7 @@ TEST_CASE("fusing two observations shrinks the variance as the Gaussian product 
   WmFixture f("fusion_two");
   auto h = prior(f, 1, 1, 1);
   auto r1 = f.model.observe(at(h.id, 1001, 2, 4, 0, 1, 3, 1));
-  REQUIRE_MESSAGE(r1, r1.error().message);
+  REQUIRE_MESSAGE(r1.ok(), r1.error().message);
   CHECK(r1->place.x == 1);       // (0·1 + 2·1) / 2
   CHECK(r1->place_var.x == 0.5);  // 1·1 / 2
   CHECK(r1->place.y == 1);       // (0·3 + 4·1) / 4
@@ -68,7 +68,7 @@ TEST_CASE("fusing two observations shrinks the variance as the Gaussian product 
   CHECK(r1->world.pose.x == 1);
 
   auto r2 = f.model.observe(at(h.id, 1002, 2, 2, 0, 0.5, 0.75, 0.5));
-  REQUIRE(r2);
+  REQUIRE(r2.ok());
   CHECK(r2->place.x == 1.5);
   CHECK(r2->place_var.x == 0.25);
   CHECK(r2->place.y == 1.5);
@@ -83,7 +83,7 @@ TEST_CASE("size, colour and heading fuse too; velocity is replaced") {
   auto h = prior(f, 1, 1, 1);
   REQUIRE(f.model.update(h.id, [](wm::Object& o) {
     o.size = 0.4; o.size_var = 0.01; o.colour = 0.2; o.colour_var = 0.04; o.place_var.g = 0.5;
-  }));
+  }).ok());
   wm::Observation o;
   o.object = h.id;
   o.time = 1001;
@@ -107,11 +107,11 @@ TEST_CASE("a measurement in the robot's frame is turned into the parent's frame 
   REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) {
     r.place = wm::Pose{10, 0, 0, 0, 0, std::numbers::pi / 2};
     r.place_var = wm::PoseVariance{0, 0, 0, 0, 0, 0, 0, 0, 0};
-  }));
+  }).ok());
   auto h = prior(f, 4, 4, 4);
   // 1 m ahead of the robot, which faces +y: world (10, 1); the robot's x variance becomes world y.
   auto r = f.model.observe(at(h.id, 1001, 1, 0, 0, 1, 0.25, 1, wm::kRobotId));
-  REQUIRE_MESSAGE(r, r.error().message);
+  REQUIRE_MESSAGE(r.ok(), r.error().message);
   CHECK(r->place.x == Approx(10.0 * 4 / (4 + 0.25)).epsilon(1e-12));
   CHECK(r->place_var.x == Approx(4 * 0.25 / 4.25).epsilon(1e-12));
   CHECK(r->place.y == Approx(1.0 * 4 / (4 + 1)).epsilon(1e-12));
@@ -179,7 +179,7 @@ TEST_CASE("refused observations change nothing; in a batch the others are applie
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto refused = [&](wm::Observation o, const std::string& words) {
     auto r = f.model.observe(o);
-    REQUIRE(!r);
+    REQUIRE(!r.ok());
     CHECK(r.error().code == wm::ErrorCode::InvalidArgument);
     CHECK_MESSAGE(r.error().message.find(words) != std::string::npos, r.error().message);
     CHECK(f.fingerprint() == before);

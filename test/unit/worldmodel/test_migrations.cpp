@@ -40,7 +40,7 @@ TEST_CASE("processes migrating at the same moment apply each migration exactly o
   for (std::size_t i = 0; i < 4; ++i)
     threads.emplace_back([&, i] {
       auto r = wm::migrate(db.url());
-      if (r) applied[i] = r->applied.size();
+      if (r.ok()) applied[i] = r->applied.size();
       else errors[i] = r.error().message;
     });
   for (auto& t : threads) t.join();
@@ -52,16 +52,16 @@ TEST_CASE("processes migrating at the same moment apply each migration exactly o
 
 TEST_CASE("an applied migration that changed is refused") {
   actionpool::test::PgTestDatabase db("migrate_changed");
-  REQUIRE(wm::migrate(db.url()));
+  REQUIRE(wm::migrate(db.url()).ok());
   db.exec("UPDATE schema_migrations SET checksum = 'feedface' WHERE version = 2");
   auto r = wm::migrate(db.url());
-  REQUIRE(!r);
+  REQUIRE(!r.ok());
   CHECK(r.error().message == "migration 002_learned_stats.sql was changed after it was applied; add a new migration instead");
 }
 
 TEST_CASE("an unreachable database is a clear error, not a crash") {
   auto r = wm::migrate("postgresql://postgres@127.0.0.1:1/nothing?connect_timeout=2");
-  REQUIRE(!r);
-  CHECK(r.error().code == wm::ErrorCode::Database);
+  REQUIRE(!r.ok());
+  CHECK(r.error().code == wm::ErrorCode::Unavailable);
   CHECK(r.error().message.find("connecting to the world-model database") == 0);
 }

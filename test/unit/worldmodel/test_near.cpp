@@ -14,7 +14,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
   // Parents: the robot and five tables, each turned about z (planar, as in the office worlds).
   struct Frame { wm::Id id; double x, y, z, g; };
   std::vector<Frame> frames;
-  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{3, -4, 0, 0, 0, 0.8}; }));
+  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{3, -4, 0, 0, 0, 0.8}; }).ok());
   frames.push_back({wm::kRobotId, 3, -4, 0, 0.8});
   std::vector<wm::Object> tables;
   for (int i = 0; i < 5; ++i) {
@@ -26,7 +26,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
     tables.push_back(t);
     frames.push_back({t.id, t.place.x, t.place.y, t.place.z, t.place.g});
   }
-  REQUIRE(f.model.create_all(tables));
+  REQUIRE(f.model.create_all(tables).ok());
 
   // Where each object is in the world, computed here independently of the library.
   std::vector<wm::Object> objs;
@@ -50,7 +50,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
     objs.push_back(o);
   }
   auto created = f.model.create_all(objs);
-  REQUIRE_MESSAGE(created, created.error().message);
+  REQUIRE_MESSAGE(created.ok(), created.error().message);
   CHECK(f.model.count().value() == 2 + 5 + 10000);
 
   f.db.exec("ANALYZE objects");
@@ -77,7 +77,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
       if (dx * dx + dy * dy + dz * dz <= r * r && cls.empty()) expected.insert(wm::kRobotId);
     }
     auto got = f.model.near(p, r, cls);
-    REQUIRE_MESSAGE(got, got.error().message);
+    REQUIRE_MESSAGE(got.ok(), got.error().message);
     std::set<wm::Id> ids;
     double last = -1;
     for (const auto& o : *got) {
@@ -94,7 +94,7 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
 
   for (const auto& o : f.model.near({0, 0, 0}, 1000).value()) CHECK(o.id != wm::kWorldId);  // the frame itself
   auto bad = f.model.near({0, 0, 0}, -1);
-  REQUIRE(!bad);
+  REQUIRE(!bad.ok());
   CHECK(bad.error().message == "near: the radius must be a finite number >= 0");
-  CHECK(!f.model.near({std::nan(""), 0, 0}, 1));
+  CHECK(!f.model.near({std::nan(""), 0, 0}, 1).ok());
 }

@@ -10,10 +10,10 @@ using wm::ErrorCode;
 TEST_CASE("a fresh world model holds the world (0) and the robot (1)") {
   WmFixture f("objects_fresh");
   auto world = f.model.get(0);
-  REQUIRE(world);
+  REQUIRE(world.ok());
   CHECK(world->name == "world");
   auto robot = f.model.get(1);
-  REQUIRE(robot);
+  REQUIRE(robot.ok());
   CHECK(robot->name == "robot");
   CHECK(robot->node == 0);
   CHECK(f.model.count().value() == 2);
@@ -28,7 +28,7 @@ TEST_CASE("create fills Table A.2 defaults and assigns ids; read returns what wa
   o.associations = {"door1", "kitchen"};
   o.weight = 70;
   auto c = f.model.create(o);
-  REQUIRE_MESSAGE(c, c.error().message);
+  REQUIRE_MESSAGE(c.ok(), c.error().message);
   CHECK(c->id >= 2);
   CHECK(c->name == "object" + std::to_string(c->id));
   CHECK(c->version == 1);
@@ -39,7 +39,7 @@ TEST_CASE("create fills Table A.2 defaults and assigns ids; read returns what wa
   CHECK(c->existence == 0.95);
 
   auto r = f.model.get(c->id);
-  REQUIRE(r);
+  REQUIRE(r.ok());
   CHECK(r->cls == "human");
   CHECK(r->place.x == 1.5);
   CHECK(r->place.y == -2.25);
@@ -51,16 +51,16 @@ TEST_CASE("create fills Table A.2 defaults and assigns ids; read returns what wa
   wm::Object second;
   second.node = 0;
   auto c2 = f.model.create(second);
-  REQUIRE(c2);
+  REQUIRE(c2.ok());
   CHECK(c2->id == c->id + 1);
 
   wm::Object explicit_id;
   explicit_id.id = 500;
   explicit_id.node = 0;
   explicit_id.name = "fridge";
-  REQUIRE(f.model.create(explicit_id));
+  REQUIRE(f.model.create(explicit_id).ok());
   auto after = f.model.create(second);
-  REQUIRE(after);
+  REQUIRE(after.ok());
   CHECK(after->id > 500);  // generated ids never collide with explicit ones
 }
 
@@ -75,7 +75,7 @@ TEST_CASE("update is an atomic read-modify-write that bumps the version") {
     x.place.x = 3;
     x.colour = 0.25;
   });
-  REQUIRE_MESSAGE(u, u.error().message);
+  REQUIRE_MESSAGE(u.ok(), u.error().message);
   CHECK(u->version == 2);
   auto r = f.model.get(o.id).value();
   CHECK(r.name == "mug");
@@ -92,8 +92,8 @@ TEST_CASE("queries by id, name and class") {
   auto a = f.make("alice", 0, 1, 0);
   auto b = f.make("bob", 0, 2, 0);
   f.make("alice", 0, 3, 0);
-  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.cls = "human"; }));
-  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.cls = "human"; }));
+  REQUIRE(f.model.update(a.id, [](wm::Object& o) { o.cls = "human"; }).ok());
+  REQUIRE(f.model.update(b.id, [](wm::Object& o) { o.cls = "human"; }).ok());
   auto alices = f.model.by_name("alice").value();
   REQUIRE(alices.size() == 2);
   CHECK(alices[0].place.x == 1);
@@ -104,7 +104,7 @@ TEST_CASE("queries by id, name and class") {
   CHECK(humans[1].name == "bob");
   CHECK(f.model.by_class("dragon").value().empty());
   auto unknown = f.model.get(123456);
-  REQUIRE(!unknown);
+  REQUIRE(!unknown.ok());
   CHECK(unknown.error().code == ErrorCode::NotFound);
   CHECK(unknown.error().message == "object 123456 does not exist");
 }
@@ -116,28 +116,28 @@ TEST_CASE("remove: leaves go, parents with children are refused unless the subtr
   auto spoon = f.make("spoon", cup.id, 0.05, 0, 0);
   auto lone = f.make("lone", 0, 5, 5);
 
-  REQUIRE(!f.model.remove(lone.id));
+  REQUIRE(f.model.remove(lone.id).ok());
   CHECK(f.model.get(lone.id).error().code == ErrorCode::NotFound);
 
   std::string before = f.fingerprint();
   auto refused = f.model.remove(table.id);
-  REQUIRE(refused);
-  CHECK(refused->code == ErrorCode::Conflict);
-  CHECK(refused->message.find("has 2 objects below it") != std::string::npos);
+  REQUIRE(!refused.ok());
+  CHECK(refused.error().code == ErrorCode::Conflict);
+  CHECK(refused.error().message.find("has 2 objects below it") != std::string::npos);
   CHECK(f.fingerprint() == before);
 
-  REQUIRE(!f.model.remove(table.id, wm::RemoveMode::Subtree));
+  REQUIRE(f.model.remove(table.id, wm::RemoveMode::Subtree).ok());
   CHECK(f.model.count().value() == 2);
-  CHECK(!f.model.get(spoon.id));
+  CHECK(!f.model.get(spoon.id).ok());
 
   for (wm::Id reserved : {0, 1}) {
     auto e = f.model.remove(reserved);
-    REQUIRE(e);
-    CHECK(e->code == ErrorCode::Conflict);
+    REQUIRE(!e.ok());
+    CHECK(e.error().code == ErrorCode::Conflict);
   }
   auto missing = f.model.remove(99999);
-  REQUIRE(missing);
-  CHECK(missing->code == ErrorCode::NotFound);
+  REQUIRE(!missing.ok());
+  CHECK(missing.error().code == ErrorCode::NotFound);
 }
 
 TEST_CASE("bad input is refused with a clear error and changes nothing") {
@@ -149,7 +149,7 @@ TEST_CASE("bad input is refused with a clear error and changes nothing") {
 
   auto refused_create = [&](wm::Object o, ErrorCode code, const std::string& words) {
     auto r = f.model.create(o);
-    REQUIRE(!r);
+    REQUIRE(!r.ok());
     CHECK(r.error().code == code);
     CHECK_MESSAGE(r.error().message.find(words) != std::string::npos, r.error().message);
     CHECK(f.fingerprint() == before);
@@ -196,7 +196,7 @@ TEST_CASE("bad input is refused with a clear error and changes nothing") {
   SUBCASE("update to NaN, unknown parent, unknown shape, changed id, the world") {
     auto check_update = [&](wm::Id id, std::function<void(wm::Object&)> edit, ErrorCode code, const std::string& words) {
       auto r = f.model.update(id, edit);
-      REQUIRE(!r);
+      REQUIRE(!r.ok());
       CHECK(r.error().code == code);
       CHECK_MESSAGE(r.error().message.find(words) != std::string::npos, r.error().message);
       CHECK(f.fingerprint() == before);
@@ -211,14 +211,14 @@ TEST_CASE("bad input is refused with a clear error and changes nothing") {
   }
   SUBCASE("cycles") {
     auto to_child = f.model.update(parent.id, [&](wm::Object& x) { x.node = child.id; });
-    REQUIRE(!to_child);
+    REQUIRE(!to_child.ok());
     CHECK(to_child.error().code == ErrorCode::Conflict);
     CHECK(to_child.error().message.find("would make a cycle") != std::string::npos);
     auto to_self = f.model.update(parent.id, [&](wm::Object& x) { x.node = parent.id; });
-    REQUIRE(!to_self);
+    REQUIRE(!to_self.ok());
     CHECK(to_self.error().message.find("would make a cycle") != std::string::npos);
     auto reparent = f.model.reparent(parent.id, child.id);
-    REQUIRE(!reparent);
+    REQUIRE(!reparent.ok());
     CHECK(reparent.error().code == ErrorCode::Conflict);
     CHECK(f.fingerprint() == before);
   }

@@ -32,8 +32,8 @@ TEST_CASE("front and back pictures round-trip; the flags and the version follow"
   auto wall = f.make("wall", 0, 1, 1);
   auto jpeg = wm::encode_jpeg(gradient(64, 48)).value();
   CHECK(wm::detect_picture_format(jpeg) == wm::PictureFormat::Jpeg);
-  REQUIRE(!f.model.set_picture(wall.id, wm::PictureSide::Front, jpeg));
-  REQUIRE(!f.model.set_picture(wall.id, wm::PictureSide::Back, kPng));
+  REQUIRE(f.model.set_picture(wall.id, wm::PictureSide::Front, jpeg).ok());
+  REQUIRE(f.model.set_picture(wall.id, wm::PictureSide::Back, kPng).ok());
   auto o = f.model.get(wall.id).value();
   CHECK(o.has_pic_front);
   CHECK(o.has_pic_back);
@@ -45,9 +45,9 @@ TEST_CASE("front and back pictures round-trip; the flags and the version follow"
   CHECK(back.format == wm::PictureFormat::Png);
   CHECK(back.bytes == kPng);
 
-  REQUIRE(!f.model.clear_picture(wall.id, wm::PictureSide::Back));
+  REQUIRE(f.model.clear_picture(wall.id, wm::PictureSide::Back).ok());
   auto none = f.model.picture(wall.id, wm::PictureSide::Back);
-  REQUIRE(!none);
+  REQUIRE(!none.ok());
   CHECK(none.error().code == wm::ErrorCode::NotFound);
   CHECK(none.error().message == "object " + std::to_string(wall.id) + " has no pic_back");
 }
@@ -55,13 +55,13 @@ TEST_CASE("front and back pictures round-trip; the flags and the version follow"
 TEST_CASE("oversized, empty and non-image pictures and unknown ids are refused and change nothing") {
   WmFixture f("pic_bad");
   auto wall = f.make("wall", 0, 1, 1);
-  REQUIRE(!f.model.set_picture(wall.id, wm::PictureSide::Front, kPng));
+  REQUIRE(f.model.set_picture(wall.id, wm::PictureSide::Front, kPng).ok());
   const std::string before = f.fingerprint();
   auto refused = [&](wm::Id id, const std::vector<std::uint8_t>& bytes, wm::ErrorCode code, const std::string& words) {
     auto e = f.model.set_picture(id, wm::PictureSide::Front, bytes);
-    REQUIRE(e);
-    CHECK(e->code == code);
-    CHECK_MESSAGE(e->message.find(words) != std::string::npos, e->message);
+    REQUIRE(!e.ok());
+    CHECK(e.error().code == code);
+    CHECK_MESSAGE(e.error().message.find(words) != std::string::npos, e.error().message);
     CHECK(f.fingerprint() == before);
   };
   std::vector<std::uint8_t> big(wm::kMaxPictureBytes + 1, 0);
@@ -70,7 +70,7 @@ TEST_CASE("oversized, empty and non-image pictures and unknown ids are refused a
   refused(wall.id, {'G', 'I', 'F', '8', '9', 'a'}, wm::ErrorCode::InvalidArgument, "neither JPEG nor PNG");
   refused(wall.id, {}, wm::ErrorCode::InvalidArgument, "picture is empty");
   refused(424242, kPng, wm::ErrorCode::NotFound, "object 424242 does not exist");
-  CHECK(!f.model.picture(424242, wm::PictureSide::Front));
+  CHECK(!f.model.picture(424242, wm::PictureSide::Front).ok());
   CHECK(f.model.picture(wall.id, wm::PictureSide::Front)->bytes == kPng);
 }
 
@@ -81,7 +81,7 @@ TEST_CASE("hal::WorldAccess: world-frame objects extrapolated to now, camera ima
   opt.clock = [&] { return now; };
   auto access = wm::WorldModelAccess::open(db.url(), opt).value();
   auto m = wm::WorldModel::open(db.url(), opt).value();
-  REQUIRE(m.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{1, 2, 0, 0, 0, std::numbers::pi / 2}; }));
+  REQUIRE(m.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{1, 2, 0, 0, 0, std::numbers::pi / 2}; }).ok());
   wm::Object h;
   h.node = 0;
   h.cls = "human";
@@ -128,7 +128,7 @@ TEST_CASE("hal::WorldAccess: world-frame objects extrapolated to now, camera ima
   auto bad = access->store_texture(alice.id, broken, false);
   REQUIRE(!bad.ok());
   CHECK(bad.error().message.find("320x240 but has 10 bytes") != std::string::npos);
-  CHECK(!m.picture(alice.id, wm::PictureSide::Back));
+  CHECK(!m.picture(alice.id, wm::PictureSide::Back).ok());
 
   // A big noisy image still fits: quality and size come down until it does.
   hal::Image noisy = gradient(1600, 1200);

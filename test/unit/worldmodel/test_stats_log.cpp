@@ -15,10 +15,10 @@ TEST_CASE("learned statistics: save, load by key and scope, survive reopening, b
   {
     auto s = wm::PgStatsStore::open(db.url()).value();
     CHECK(!s.load(wm::StatScope::Action, "goto_kitchen").value());
-    REQUIRE(!s.save(wm::StatScope::Action, "goto_kitchen", {12.5, 4.0, 3}));
-    REQUIRE(!s.save(wm::StatScope::Resource, "goto_kitchen", {1.0, 0.5, 7}));  // same key, other scope
-    REQUIRE(!s.save(wm::StatScope::Action, "goto_kitchen", {13.0, 3.5, 4}));   // overwrite
-    REQUIRE(!s.save(wm::StatScope::Action, "take_image", {2.0, 0.1, 1}));
+    REQUIRE(s.save(wm::StatScope::Action, "goto_kitchen", {12.5, 4.0, 3}).ok());
+    REQUIRE(s.save(wm::StatScope::Resource, "goto_kitchen", {1.0, 0.5, 7}).ok());  // same key, other scope
+    REQUIRE(s.save(wm::StatScope::Action, "goto_kitchen", {13.0, 3.5, 4}).ok());   // overwrite
+    REQUIRE(s.save(wm::StatScope::Action, "take_image", {2.0, 0.1, 1}).ok());
   }
   auto s = wm::PgStatsStore::open(db.url()).value();
   auto g = s.load(wm::StatScope::Action, "goto_kitchen").value();
@@ -33,13 +33,13 @@ TEST_CASE("learned statistics: save, load by key and scope, survive reopening, b
 
   const std::string before = db.scalar("SELECT string_agg(t::text, '|' ORDER BY key, scope) FROM learned_stats t");
   auto e = s.save(wm::StatScope::Action, "goto_kitchen", {std::nan(""), 1, 1});
-  REQUIRE(e);
-  CHECK(e->message == "statistics of 'goto_kitchen': mean is not finite");
-  CHECK(s.save(wm::StatScope::Action, "goto_kitchen", {1, -1, 1})->code == wm::ErrorCode::InvalidArgument);
-  CHECK(s.save(wm::StatScope::Action, "", {1, 1, 1}));
-  CHECK(s.save(wm::StatScope::Action, "x", {1, 1, -3}));
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "statistics of 'goto_kitchen': mean is not finite");
+  CHECK(s.save(wm::StatScope::Action, "goto_kitchen", {1, -1, 1}).error().code == wm::ErrorCode::InvalidArgument);
+  CHECK(!s.save(wm::StatScope::Action, "", {1, 1, 1}).ok());
+  CHECK(!s.save(wm::StatScope::Action, "x", {1, 1, -3}).ok());
   CHECK(db.scalar("SELECT string_agg(t::text, '|' ORDER BY key, scope) FROM learned_stats t") == before);
-  REQUIRE(!s.erase(wm::StatScope::Action, "take_image"));
+  REQUIRE(s.erase(wm::StatScope::Action, "take_image").ok());
   CHECK(!s.load(wm::StatScope::Action, "take_image").value());
 }
 
@@ -85,10 +85,10 @@ TEST_CASE("the execution log appends and reads in order, and refuses UPDATE, DEL
   wm::LogEntry bad = e;
   bad.detail = "[1, 2";
   auto r = log.append(bad);
-  REQUIRE(!r);
+  REQUIRE(!r.ok());
   CHECK(r.error().message == "execution log: detail is not a JSON object");
   bad = e;
   bad.time = std::nan("");
-  CHECK(!log.append(bad));
+  CHECK(!log.append(bad).ok());
   CHECK(log.read().value().size() == 2);
 }

@@ -24,7 +24,7 @@ TEST_CASE("a child moves with its parent: world pose and near-query follow") {
   auto moved = f.model.update(wm::kRobotId, [](wm::Object& r) {
     r.place = wm::Pose{2, 3, 0, 0, 0, std::numbers::pi / 2};
   });
-  REQUIRE_MESSAGE(moved, moved.error().message);
+  REQUIRE_MESSAGE(moved.ok(), moved.error().message);
 
   auto t = f.model.get(tray.id).value();
   CHECK(t.place.x == 0.5);  // local pose unchanged
@@ -58,7 +58,7 @@ TEST_CASE("world covariance: parent's plus the rotated local one plus the headin
   REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) {
     r.place = wm::Pose{0, 0, 0, 0, 0, std::numbers::pi / 2};
     r.place_var = wm::PoseVariance{0.04, 0.01, 0.0, 0, 0, 0.01, 0, 0, 0};
-  }));
+  }).ok());
   wm::Object o;
   o.node = wm::kRobotId;
   o.place = wm::Pose{0.5, 0, 1, 0, 0, 0};
@@ -76,23 +76,23 @@ TEST_CASE("world covariance: parent's plus the rotated local one plus the headin
 
 TEST_CASE("reparent keeping the world pose: the robot picks up a cup, then carries it") {
   WmFixture f("tree_reparent");
-  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{1, 1, 0, 0, 0, std::numbers::pi}; }));
+  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place = wm::Pose{1, 1, 0, 0, 0, std::numbers::pi}; }).ok());
   auto cup = f.make("cup", wm::kWorldId, 1.5, 1, 0.8);
   auto held = f.model.reparent(cup.id, wm::kRobotId, true);
-  REQUIRE_MESSAGE(held, held.error().message);
+  REQUIRE_MESSAGE(held.ok(), held.error().message);
   CHECK(held->node == wm::kRobotId);
   CHECK(held->place.x == Approx(-0.5).epsilon(1e-12));  // behind the robot, which faces -x
   CHECK(held->place.y == Approx(0).scale(1));
   CHECK(held->world.pose.x == Approx(1.5).epsilon(1e-12));
   CHECK(held->world.pose.y == Approx(1).epsilon(1e-12));
 
-  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place.x = 4; }));
+  REQUIRE(f.model.update(wm::kRobotId, [](wm::Object& r) { r.place.x = 4; }).ok());
   auto carried = f.model.get(cup.id).value();
   CHECK(carried.world.pose.x == Approx(4.5).epsilon(1e-12));
   CHECK(carried.world.pose.z == Approx(0.8).epsilon(1e-12));
 
   auto moved_plain = f.model.reparent(cup.id, wm::kWorldId, false);  // local pose kept as is
-  REQUIRE(moved_plain);
+  REQUIRE(moved_plain.ok());
   CHECK(moved_plain->world.pose.x == Approx(-0.5).epsilon(1e-12));
 }
 

@@ -60,9 +60,9 @@ TEST_CASE("X3D output is well-formed, holds every object nested as the tree, sha
   }
   auto child = f.make("on the box", ids["box"], 0, 0, 1);
   auto jpeg = small_jpeg();
-  REQUIRE(!f.model.set_picture(ids["plane"], wm::PictureSide::Front, jpeg));
-  REQUIRE(!f.model.set_picture(ids["plane"], wm::PictureSide::Back, jpeg));
-  REQUIRE(!f.model.set_picture(ids["ball"], wm::PictureSide::Front, jpeg));
+  REQUIRE(f.model.set_picture(ids["plane"], wm::PictureSide::Front, jpeg).ok());
+  REQUIRE(f.model.set_picture(ids["plane"], wm::PictureSide::Back, jpeg).ok());
+  REQUIRE(f.model.set_picture(ids["ball"], wm::PictureSide::Front, jpeg).ok());
 
   auto snap = f.model.snapshot(true).value();
   CHECK(snap.seq == f.model.sequence().value());
@@ -116,14 +116,14 @@ TEST_CASE("X3D output is well-formed, holds every object nested as the tree, sha
 TEST_CASE("X3D with textures as files next to the document") {
   WmFixture f("x3d_files");
   auto wall = f.make("wall", 0, 2, 0);
-  REQUIRE(f.model.update(wall.id, [](wm::Object& o) { o.shape = "plane"; o.size = 3; o.shape_ratio = 0.5; }));
+  REQUIRE(f.model.update(wall.id, [](wm::Object& o) { o.shape = "plane"; o.size = 3; o.shape_ratio = 0.5; }).ok());
   auto jpeg = small_jpeg();
-  REQUIRE(!f.model.set_picture(wall.id, wm::PictureSide::Front, jpeg));
+  REQUIRE(f.model.set_picture(wall.id, wm::PictureSide::Front, jpeg).ok());
   auto dir = std::filesystem::temp_directory_path() / ("wm_x3d_" + f.db.name());
   std::filesystem::remove_all(dir);
   wm::X3dOptions opt;
   opt.textures = wm::X3dOptions::Textures::Files;
-  REQUIRE(!wm::write_x3d(dir / "world.x3d", f.model.snapshot(true).value(), opt));
+  REQUIRE(wm::write_x3d(dir / "world.x3d", f.model.snapshot(true).value(), opt).ok());
   pugi::xml_document doc;
   REQUIRE(doc.load_file((dir / "world.x3d").c_str()));
   auto tex = doc.select_node("//ImageTexture").node();

@@ -21,7 +21,7 @@ struct WmFixture {
     wm::WorldModel::Options o;
     o.clock = [clock] { return *clock; };
     auto m = wm::WorldModel::open(url, o);
-    if (!m) FAIL("opening the world model: " << m.error().message);
+    if (!m.ok()) FAIL("opening the world model: " << m.error().message);
     return std::move(m.value());
   }
 
@@ -39,7 +39,7 @@ struct WmFixture {
     o.place = wm::Pose{x, y, z, 0, 0, 0};
     o.place_var = wm::PoseVariance{0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0, 0, 0};
     auto r = model.create(o);
-    if (!r) FAIL("create " << name << ": " << r.error().message);
+    if (!r.ok()) FAIL("create " << name << ": " << r.error().message);
     return r.value();
   }
 };

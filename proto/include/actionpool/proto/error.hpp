@@ -48,4 +48,10 @@ inline Error make_error(ErrorCode code, std::string message, std::string source 
   return Error{std::move(message), Severity::Fatal, std::move(source), code};
 }
 
+// The same error reported by `source`: a caller that passes a library's error on names itself.
+inline Error with_source(Error error, std::string source) {
+  error.source = std::move(source);
+  return error;
+}
+
 }  // namespace actionpool::proto

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/xml.hpp"
 #include "actionpool/rtl/line_map.hpp"
 #include "actionpool/rtl/roadmap.hpp"
