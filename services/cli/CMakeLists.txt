@@ -17,6 +17,8 @@ add_executable(actionpool main.cpp ${_cli_cmds})
 target_link_libraries(actionpool PRIVATE actionpool::cli actionpool::warnings)
 set_target_properties(actionpool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+add_subdirectory(demo)
+
 file(GLOB _cli_hooks CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cmake)
 foreach(_hook ${_cli_hooks})
   include(${_hook})

@@ -1,14 +1,13 @@
-// actionpool demo : the embedded Action pool demo (engine/demo.hpp) with the aPlan interpreter.
+// actionpool demo : the embedded Action pool demo (demo/demo.hpp) with the aPlan interpreter.
 #include <charconv>
 #include <filesystem>
 #include <optional>
 
 #include "actionpool/cli/command.hpp"
-#include "actionpool/engine/demo.hpp"
-#include "actionpool/engine/interpreter.hpp"
-#include "actionpool/engine/worktask_source.hpp"
-#include "actionpool/proto/xml.hpp"
+#include "actionpool/demo/demo.hpp"
+#include "actionpool/engine/interpreter_plan_runner.hpp"
 #include "actionpool/hal/robot.hpp"
+#include "actionpool/proto/xml.hpp"
 #include "actionpool/utasks/basic_utasks.hpp"
 
 namespace {
@@ -41,25 +40,19 @@ class NoDevices final : public hal::Robot {
   hal::WorldAccess* world() override { return nullptr; }
 };
 
-class InterpreterRunner final : public engine::PlanRunner {
+// The engine's interpreter runner on the device-less demo robot, which it keeps alive.
+class DemoRunner final : public engine::PlanRunner {
  public:
-  InterpreterRunner(hal::EventLoop& loop, const std::filesystem::path& root)
-      : worktasks_(proto::Library::shipped(root)),
-        interpreter_(loop, robot_, with_basic_utasks(registry_), &worktasks_) {}
+  DemoRunner(hal::EventLoop& loop, const std::filesystem::path& root)
+      : runner_(loop, robot_, proto::Library::shipped(root), utasks::register_basic_utasks) {}
   std::unique_ptr<engine::PlanRun> start(const proto::Plan& plan, const proto::ValueMap& params,
                                          std::function<void(engine::PlanResult)> done) override {
-    return interpreter_.start(plan, params, std::move(done));
+    return runner_.start(plan, params, std::move(done));
   }
 
  private:
-  static const hal::UTaskRegistry& with_basic_utasks(hal::UTaskRegistry& r) {
-    utasks::register_basic_utasks(r);
-    return r;
-  }
-  NoDevices robot_;
-  hal::UTaskRegistry registry_;
-  engine::LibraryWorkTaskSource worktasks_;
-  engine::Interpreter interpreter_;
+  NoDevices robot_;  // declared first: the runner's interpreter refers to it
+  engine::InterpreterPlanRunner runner_;
 };
 
 std::optional<std::filesystem::path> find_root() {
@@ -78,7 +71,7 @@ std::optional<std::filesystem::path> find_root() {
 }
 
 int run(std::span<const std::string> args, std::ostream& out, std::ostream& err) {
-  engine::DemoOptions o;
+  demo::DemoOptions o;
   std::optional<std::filesystem::path> root;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -110,9 +103,9 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
   }
   o.repo_root = *root;
   o.make_runner = [root = *root](hal::EventLoop& loop) -> std::unique_ptr<engine::PlanRunner> {
-    return std::make_unique<InterpreterRunner>(loop, root);
+    return std::make_unique<DemoRunner>(loop, root);
   };
-  return engine::run_demo(o, out, err) == 0 ? cli::kExitOk : cli::kExitFailure;
+  return demo::run_demo(o, out, err) == 0 ? cli::kExitOk : cli::kExitFailure;
 }
 
 const cli::Registrar registrar{{"demo", "run the embedded Action pool demo on simulated time", kUsage, &run}};

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "actionpool/engine/action_pool.hpp"
-#include "actionpool/engine/kinematic_resource.hpp"
+#include "actionpool/demo/kinematic_resource.hpp"
 #include "actionpool/engine/stats_store.hpp"
 
 using namespace actionpool;
@@ -33,7 +33,7 @@ class IdleRunner final : public engine::PlanRunner {  // selection never gets th
 
 void run(int n, int iterations) {
   hal::VirtualLoop loop;
-  engine::KinematicResource base(loop, engine::KinematicConfig{"base", {0, 0, 0}, 0.5, 0.0, 0.1});
+  demo::KinematicResource base(loop, demo::KinematicConfig{"base", {0, 0, 0}, 0.5, 0.0, 0.1});
   IdleRunner runner;
   engine::InMemoryStatsStore stats;
   engine::PoolConfig cfg;

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "actionpool/engine/kinematic_resource.hpp"
+#include "actionpool/demo/kinematic_resource.hpp"
 
 namespace actionpool::test {
 
@@ -24,7 +24,7 @@ class TestResource final : public hal::Resource {
 
   TestResource(hal::EventLoop& loop, std::vector<double> start = {0, 0}, const hal::ObjectLocator* locator = nullptr,
                double speed = 1.0)
-      : loop_(loop), inner_(loop, engine::KinematicConfig{"base", std::move(start), speed, 0.0, 0.1}, locator) {}
+      : loop_(loop), inner_(loop, demo::KinematicConfig{"base", std::move(start), speed, 0.0, 0.1}, locator) {}
 
   std::string name() const override { return "base"; }
   hal::ResourceState state() const override { return inner_.state(); }
@@ -52,7 +52,7 @@ class TestResource final : public hal::Resource {
 
   mutable Calls calls;
   std::deque<proto::Error> failures;  // the next reserve() calls fail with these
-  engine::KinematicResource& inner() { return inner_; }
+  demo::KinematicResource& inner() { return inner_; }
 
  private:
   class Recorded final : public hal::Reservation {
@@ -76,7 +76,7 @@ class TestResource final : public hal::Resource {
     std::unique_ptr<hal::Reservation> r_;
   };
   hal::EventLoop& loop_;
-  engine::KinematicResource inner_;
+  demo::KinematicResource inner_;
 };
 
 }  // namespace actionpool::test

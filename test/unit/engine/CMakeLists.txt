@@ -1,1 +1,1 @@
-actionpool_test_folder(engine LIBS actionpool::engine OPTIONAL_LIBS actionpool::utasks)
+actionpool_test_folder(engine LIBS actionpool::engine actionpool::demo OPTIONAL_LIBS actionpool::utasks)

@@ -1,9 +1,9 @@
-// The embedded demo and its event lines (engine/demo.hpp).
+// The embedded demo and its event lines (demo/demo.hpp).
 #include <doctest/doctest.h>
 
 #include <sstream>
 
-#include "actionpool/engine/demo.hpp"
+#include "actionpool/demo/demo.hpp"
 
 using namespace actionpool;
 
@@ -33,7 +33,7 @@ TEST_CASE("format_event: time stamp, pool, kind, names, ids and every λ term of
   e.name = "GetCoffee";
   e.candidates = all;
   e.chosen = &all[1];
-  CHECK(engine::format_event(e) ==
+  CHECK(demo::format_event(e) ==
         "t=12.30 base selected \"GetCoffee\" (action 5, task 2) λ=1.234 [p=0.90 t_p=6.00 v_p=2.00 t_r=3.20 "
         "v_r=0.10 t_w=1.50 v_w=0.25 t_ave=4.50] of 2 candidate(s)");
   engine::PoolEvent err;
@@ -41,15 +41,15 @@ TEST_CASE("format_event: time stamp, pool, kind, names, ids and every λ term of
   err.time = 1;
   err.pool = "ptu";
   err.error = proto::Error{"pool 'arm' is down", proto::Severity::Fatal, "pool ptu"};
-  CHECK(engine::format_event(err) == "t=1.00 ptu error — pool 'arm' is down [fatal, pool ptu]");
+  CHECK(demo::format_event(err) == "t=1.00 ptu error — pool 'arm' is down [fatal, pool ptu]");
 }
 
 TEST_CASE("the demo runs the shipped Tasks to the end") {
-  engine::DemoOptions o;
+  demo::DemoOptions o;
   o.repo_root = ACTIONPOOL_SOURCE_DIR;
   o.until = 90;
   std::ostringstream out, err;
-  CHECK(engine::run_demo(o, out, err) == 0);
+  CHECK(demo::run_demo(o, out, err) == 0);
   CHECK(err.str().empty());
   const std::string s = out.str();
   // fetchDrink preempts the patrol, and the patrol goes on afterwards
@@ -57,9 +57,9 @@ TEST_CASE("the demo runs the shipped Tasks to the end") {
   CHECK(s.find("task_completed \"fetchDrink\"") != std::string::npos);
   CHECK(s.find("task_restarted \"patrol\"") != std::string::npos);
 
-  engine::DemoOptions bad = o;
+  demo::DemoOptions bad = o;
   bad.repo_root = "/nonexistent";
   std::ostringstream out2, err2;
-  CHECK(engine::run_demo(bad, out2, err2) == 1);
+  CHECK(demo::run_demo(bad, out2, err2) == 1);
   CHECK(err2.str().find("patrol") != std::string::npos);
 }

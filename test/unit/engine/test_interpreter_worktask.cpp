@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "actionpool/engine/interpreter_plan_runner.hpp"
 #include "actionpool/proto/xml.hpp"
 
 using namespace aptest;
@@ -284,4 +285,32 @@ TEST_CASE("the shipped workTask SleepRepeat loads without warnings and runs from
   REQUIRE_FALSE(result->error);
   CHECK(result->returns.at("var_done") == Value(3));
   CHECK(loop.now() == doctest::Approx(6.0));
+}
+
+TEST_CASE("InterpreterPlanRunner: the pool's runner over the library's workTasks and the caller's uTasks") {
+  Plan p = single(N(0, "SleepRepeat", "WorkTask",
+                    {P("times", ValueType::Integer, "2"), P("sleepTime", ValueType::Double, "1.5")},
+                    {P("done", ValueType::Integer, "var_done")}));
+  p.return_values = {P("var_done", ValueType::Integer, "")};
+  hal::VirtualLoop loop;
+  test::TestRobot robot;
+  engine::InterpreterPlanRunner runner(loop, robot, proto::Library::shipped(ACTIONPOOL_SOURCE_DIR),
+                                       utasks::register_basic_utasks);
+  CHECK(runner.utasks().create("PS_uTaskSleep") != nullptr);
+  std::optional<engine::PlanResult> result;
+  auto run = runner.start(p, {}, [&](engine::PlanResult r) { result = std::move(r); });
+  loop.run_until_idle();
+  REQUIRE(result);
+  REQUIRE_FALSE(result->error);
+  CHECK(result->returns.at("var_done") == Value(2));
+  CHECK(loop.now() == doctest::Approx(3.0));
+
+  // Without the caller's uTasks the workTask's Sleep nodes are unknown: the plan is refused.
+  engine::InterpreterPlanRunner bare(loop, robot, proto::Library::shipped(ACTIONPOOL_SOURCE_DIR), {});
+  std::optional<engine::PlanResult> refused;
+  auto none = bare.start(p, {}, [&](engine::PlanResult r) { refused = std::move(r); });
+  loop.run_until_idle();
+  REQUIRE(refused);
+  REQUIRE(refused->error);
+  CHECK(refused->error->message.find("Sleep") != std::string::npos);
 }

@@ -1,9 +1,9 @@
-#include "actionpool/engine/kinematic_resource.hpp"
+#include "actionpool/demo/kinematic_resource.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace actionpool::engine {
+namespace actionpool::demo {
 
 struct KinematicResource::Motion {
   KinematicResource* owner = nullptr;
@@ -193,4 +193,4 @@ std::unique_ptr<hal::Reservation> KinematicResource::reserve(const hal::Target& 
   return std::make_unique<KinematicReservation>(m);
 }
 
-}  // namespace actionpool::engine
+}  // namespace actionpool::demo

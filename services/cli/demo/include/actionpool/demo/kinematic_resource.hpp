@@ -1,7 +1,7 @@
 #pragma once
 // A simple Resource that moves in a straight line at a nominal speed (and turns at a nominal rate
-// when the pose has a third, angular axis). Used by the embedded demo, the benchmarks and tests
-// that need a believable context-switch cost without the simulator. Object targets are resolved
+// when the pose has a third, angular axis). Not part of the product: used by the embedded demo,
+// the benchmarks and tests that need a believable context-switch cost without the simulator. Object targets are resolved
 // through an optional ObjectLocator at estimation and reservation time.
 #include <memory>
 #include <string>
@@ -10,7 +10,7 @@
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/resource.hpp"
 
-namespace actionpool::engine {
+namespace actionpool::demo {
 
 struct KinematicConfig {
   std::string name = "base";
@@ -51,4 +51,4 @@ class KinematicResource final : public hal::Resource {
   friend class KinematicReservation;
 };
 
-}  // namespace actionpool::engine
+}  // namespace actionpool::demo

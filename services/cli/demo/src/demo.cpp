@@ -1,13 +1,15 @@
-#include "actionpool/engine/demo.hpp"
+#include "actionpool/demo/demo.hpp"
 
 #include <cstdio>
 
+#include "actionpool/demo/kinematic_resource.hpp"
 #include "actionpool/engine/action_pool.hpp"
-#include "actionpool/engine/kinematic_resource.hpp"
 #include "actionpool/engine/stats_store.hpp"
 #include "actionpool/proto/xml.hpp"
 
-namespace actionpool::engine {
+namespace actionpool::demo {
+
+using namespace engine;  // the demo drives the engine's pool through its public API
 
 namespace {
 
@@ -161,4 +163,4 @@ int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
-}  // namespace actionpool::engine
+}  // namespace actionpool::demo
