@@ -17,13 +17,13 @@ AttentionController::~AttentionController() {
   }
 }
 
-std::optional<proto::Error> AttentionController::add(PerceptionAgent& agent) {
+proto::Status AttentionController::add(PerceptionAgent& agent) {
   if (find(agent.name())) return attention_error("a perception agent named '" + agent.name() + "' is already added");
   if (!(agent.period() > 0))
     return attention_error("perception agent '" + agent.name() + "' has period " + std::to_string(agent.period()) +
                            "; it must be > 0 s");
   slots_.push_back(Slot{&agent, {}, std::nullopt, 0});
-  return std::nullopt;
+  return {};
 }
 
 AttentionController::Slot* AttentionController::find(std::string_view agent) {
@@ -38,16 +38,16 @@ const AttentionController::Slot* AttentionController::find(std::string_view agen
   return nullptr;
 }
 
-std::optional<proto::Error> AttentionController::demand(std::string_view agent, std::string_view who) {
+proto::Status AttentionController::demand(std::string_view agent, std::string_view who) {
   Slot* slot = find(agent);
   if (!slot) return attention_error("unknown perception agent '" + std::string(agent) + "'");
   if (who.empty()) return attention_error("a demand on '" + std::string(agent) + "' must name who demands it");
   ++slot->demands[std::string(who)];
   update(*slot);
-  return std::nullopt;
+  return {};
 }
 
-std::optional<proto::Error> AttentionController::release(std::string_view agent, std::string_view who) {
+proto::Status AttentionController::release(std::string_view agent, std::string_view who) {
   Slot* slot = find(agent);
   if (!slot) return attention_error("unknown perception agent '" + std::string(agent) + "'");
   auto it = slot->demands.find(std::string(who));
@@ -55,7 +55,7 @@ std::optional<proto::Error> AttentionController::release(std::string_view agent,
     return attention_error("'" + std::string(who) + "' holds no demand on perception agent '" + std::string(agent) + "'");
   if (--it->second == 0) slot->demands.erase(it);
   update(*slot);
-  return std::nullopt;
+  return {};
 }
 
 int AttentionController::release_all(std::string_view who) {

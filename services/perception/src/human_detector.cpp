@@ -32,11 +32,11 @@ LaserHumanDetector::LaserHumanDetector(hal::Laser& laser, ObservationSink& sink,
                                        double period)
     : PerceptionAgent("laser_human_detector", period), laser_(laser), sink_(sink), core_(params) {}
 
-std::optional<proto::Error> LaserHumanDetector::on_start(double) {
+proto::Status LaserHumanDetector::on_start(double) {
   // Tracks from before a pause are stale; track ids keep counting so keys never repeat.
   core_.reset();
   last_stamp_.reset();
-  return std::nullopt;
+  return {};
 }
 
 ObjectObservation LaserHumanDetector::observation(const HumanTrack& tr, double stamp, bool ended) const {
@@ -67,10 +67,10 @@ ObjectObservation LaserHumanDetector::observation(const HumanTrack& tr, double s
   return o;
 }
 
-std::optional<proto::Error> LaserHumanDetector::on_step(double) {
+proto::Status LaserHumanDetector::on_step(double) {
   const hal::LaserScan scan = laser_.scan();
-  if (last_stamp_ && scan.stamp == *last_stamp_) return std::nullopt;
-  if (scan.ranges.empty()) return std::nullopt;  // the driver has not scanned yet
+  if (last_stamp_ && scan.stamp == *last_stamp_) return {};
+  if (scan.ranges.empty()) return {};  // the driver has not scanned yet
   if (!(scan.angle_increment != 0) || !std::isfinite(scan.angle_increment))
     return error("laser scan at t=" + std::to_string(scan.stamp) + " has angle_increment " +
                  std::to_string(scan.angle_increment));
@@ -80,14 +80,15 @@ std::optional<proto::Error> LaserHumanDetector::on_step(double) {
   std::optional<proto::Error> first_error;
   auto write = [&](const ObjectObservation& o) {
     auto r = sink_.observe(o);
-    if (auto* e = std::get_if<proto::Error>(&r); e && !first_error) first_error = *e;
+    if (!r.ok() && !first_error) first_error = r.error();
   };
   for (const auto& tr : core_.tracker().tracks())
     if (tr.confirmed) write(observation(tr, scan.stamp, false));
   for (const auto& tr : core_.tracker().ended())
     if (tr.confirmed) write(observation(tr, scan.stamp, true));
-  if (auto e = sink_.flush(); e && !first_error) first_error = e;
-  return first_error;
+  if (auto e = sink_.flush(); !e.ok() && !first_error) first_error = e.error();
+  if (first_error) return *first_error;
+  return {};
 }
 
 }  // namespace actionpool::perception

@@ -76,7 +76,7 @@ cv::Matx33d slanted(double scale, double slant, cv::Size picture) {
 
 }  // namespace
 
-std::variant<ObjectModel, proto::Error> ObjectModel::build(const ObjectModelSpec& spec) {
+proto::Result<ObjectModel> ObjectModel::build(const ObjectModelSpec& spec) {
   auto fail = [&](std::string msg) {
     return proto::Error{"object model '" + spec.name + "': " + msg, proto::Severity::Fatal, "object search"};
   };

@@ -14,7 +14,7 @@
 
 namespace actionpool::perception {
 
-std::variant<ImageFeatures, proto::Error> ImageFeatures::extract(const hal::Image& image, int max_features) {
+proto::Result<ImageFeatures> ImageFeatures::extract(const hal::Image& image, int max_features) {
   if (auto why = detail::check_image(image))
     return proto::Error{"camera frame: " + *why, proto::Severity::Recoverable, "object search"};
   cv::Mat grey;

@@ -29,11 +29,11 @@ bool ObjectSearchAgent::expected_in_view(const ObjectModel& model, const hal::Im
   return cam.fx() * model.width_m() / depth >= params_.min_visible_px;  // big enough to be found
 }
 
-std::optional<proto::Error> ObjectSearchAgent::on_step(double) {
+proto::Status ObjectSearchAgent::on_step(double) {
   const hal::Image frame = camera_.capture();
   auto feats = ImageFeatures::extract(frame, params_.max_image_features);
-  if (auto* e = std::get_if<proto::Error>(&feats)) return *e;
-  const auto& features = std::get<ImageFeatures>(feats);
+  if (!feats.ok()) return feats.error();
+  const auto& features = feats.value();
   ++frames_;
   last_.clear();
   std::optional<proto::Error> first_error;
@@ -54,7 +54,7 @@ std::optional<proto::Error> ObjectSearchAgent::on_step(double) {
       miss.p_detect = params_.miss_p_detect;
       miss.p_false_alarm = params_.miss_p_false_alarm;
       auto r = sink_.observe(miss);
-      if (auto* e = std::get_if<proto::Error>(&r); e && !first_error) first_error = *e;
+      if (!r.ok() && !first_error) first_error = r.error();
       continue;
     }
     ObjectObservation o;
@@ -73,10 +73,11 @@ std::optional<proto::Error> ObjectSearchAgent::on_step(double) {
     // RANSAC inliers beyond the minimum make a chance match ever less likely.
     o.existence = std::clamp(1.0 - std::pow(0.5, s->inliers - params_.min_inliers + 1), 0.5, 0.999);
     auto r = sink_.observe(o);
-    if (auto* e = std::get_if<proto::Error>(&r); e && !first_error) first_error = *e;
+    if (!r.ok() && !first_error) first_error = r.error();
   }
-  if (auto e = sink_.flush(); e && !first_error) first_error = e;
-  return first_error;
+  if (auto e = sink_.flush(); !e.ok() && !first_error) first_error = e.error();
+  if (first_error) return *first_error;
+  return {};
 }
 
 }  // namespace actionpool::perception

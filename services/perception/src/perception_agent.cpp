@@ -21,32 +21,32 @@ proto::Error PerceptionAgent::error(std::string message, proto::Severity severit
 
 // The hooks are the agent author's code: an exception there is reported like an error return,
 // so one faulty agent never takes the perception process down.
-std::optional<proto::Error> PerceptionAgent::start(double now) {
-  if (state_ == AgentState::Running) return std::nullopt;
-  std::optional<proto::Error> err;
+proto::Status PerceptionAgent::start(double now) {
+  if (state_ == AgentState::Running) return {};
+  proto::Status err;
   try {
     err = on_start(now);
   } catch (const std::exception& e) {
     err = error(std::string("start threw: ") + e.what(), proto::Severity::Fatal);
   }
-  if (err) {
-    last_error_ = err;
+  if (!err.ok()) {
+    last_error_ = err.error();
     return err;
   }
   state_ = AgentState::Running;
-  return std::nullopt;
+  return {};
 }
 
-std::optional<proto::Error> PerceptionAgent::step(double now) {
+proto::Status PerceptionAgent::step(double now) {
   if (state_ != AgentState::Running) return error("step() on a stopped agent");
-  std::optional<proto::Error> err;
+  proto::Status err;
   try {
     err = on_step(now);
   } catch (const std::exception& e) {
     err = error(std::string("step threw: ") + e.what(), proto::Severity::Fatal);
   }
   ++steps_;
-  if (err) last_error_ = err;
+  if (!err.ok()) last_error_ = err.error();
   return err;
 }
 

@@ -9,14 +9,14 @@ namespace actionpool::perception {
 PoseForwarder::PoseForwarder(hal::Localization& localization, ObservationSink& sink, double period)
     : PerceptionAgent("pose_forwarder", period), localization_(localization), sink_(sink) {}
 
-std::optional<proto::Error> PoseForwarder::on_start(double) {
+proto::Status PoseForwarder::on_start(double) {
   last_stamp_.reset();  // after a pause, the current estimate is news again
-  return std::nullopt;
+  return {};
 }
 
-std::optional<proto::Error> PoseForwarder::on_step(double) {
+proto::Status PoseForwarder::on_step(double) {
   const hal::PoseEstimate est = localization_.pose();
-  if (last_stamp_ && est.stamp == *last_stamp_) return std::nullopt;  // nothing new
+  if (last_stamp_ && est.stamp == *last_stamp_) return {};  // nothing new
   for (double c : est.covariance)
     if (!std::isfinite(c)) return error("localisation covariance is not finite at t=" + std::to_string(est.stamp));
 
@@ -41,7 +41,7 @@ std::optional<proto::Error> PoseForwarder::on_step(double) {
   obs.filtered = true;
 
   auto res = sink_.observe(obs);
-  if (auto* e = std::get_if<proto::Error>(&res)) return *e;
+  if (!res.ok()) return res.error();
   last_stamp_ = est.stamp;
   ++forwarded_;
   return sink_.flush();

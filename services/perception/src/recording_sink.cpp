@@ -19,7 +19,7 @@ ObserveResult RecordingSink::observe(const ObjectObservation& obs) {
   return id;
 }
 
-std::optional<proto::Error> RecordingSink::store_texture(const TextureObservation& tex) {
+proto::Status RecordingSink::store_texture(const TextureObservation& tex) {
   const auto& im = tex.image;
   if (im.width <= 0 || im.height <= 0 ||
       im.bgr.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 3)
@@ -27,12 +27,12 @@ std::optional<proto::Error> RecordingSink::store_texture(const TextureObservatio
                             std::to_string(im.width) + "x" + std::to_string(im.height) + " BGR image",
                         proto::Severity::Recoverable, "RecordingSink"};
   textures_.push_back(tex);
-  return std::nullopt;
+  return {};
 }
 
-std::optional<proto::Error> RecordingSink::flush() {
+proto::Status RecordingSink::flush() {
   ++flushes_;
-  return std::nullopt;
+  return {};
 }
 
 std::optional<Id> RecordingSink::id_of(const std::string& track_key) const {

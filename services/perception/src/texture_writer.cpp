@@ -13,7 +13,7 @@ namespace actionpool::perception {
 TextureWriter::TextureWriter(ObservationSink& sink, TextureWriterParams params, double period)
     : PerceptionAgent("texture_writer", period), sink_(sink), params_(params) {}
 
-std::optional<proto::Error> TextureWriter::submit(TextureJob job) {
+proto::Status TextureWriter::submit(TextureJob job) {
   if (auto why = detail::check_image(job.image))
     return error("texture for object " + std::to_string(job.object_id) + ": " + *why);
   if (job.object_id <= hal::kRobotId)
@@ -24,10 +24,10 @@ std::optional<proto::Error> TextureWriter::submit(TextureJob job) {
     return error("texture for object " + std::to_string(job.object_id) + ": wall size " +
                  std::to_string(job.wall_width_m) + " x " + std::to_string(job.wall_height_m) + " m is not positive");
   queue_.push_back(Queued{std::move(job), 0});
-  return std::nullopt;
+  return {};
 }
 
-std::optional<proto::Error> TextureWriter::on_step(double now) {
+proto::Status TextureWriter::on_step(double now) {
   std::optional<proto::Error> first_error;
   std::deque<Queued> retry;
   const std::size_t written_before = written_;
@@ -55,10 +55,10 @@ std::optional<proto::Error> TextureWriter::on_step(double now) {
     tex.source = name();
     tex.stamp = job.image.stamp > 0 ? job.image.stamp : now;
     tex.image = detail::to_image(out, job.image);
-    if (auto e = sink_.store_texture(tex)) {
+    if (auto e = sink_.store_texture(tex); !e.ok()) {
       if (++q.attempts >= params_.max_attempts) {
-        failures_.push_back({job.object_id, *e});
-        if (!first_error) first_error = *e;
+        failures_.push_back({job.object_id, e.error()});
+        if (!first_error) first_error = e.error();
       } else {
         retry.push_back(std::move(q));
       }
@@ -68,8 +68,9 @@ std::optional<proto::Error> TextureWriter::on_step(double now) {
   }
   queue_ = std::move(retry);
   if (written_ > written_before)
-    if (auto e = sink_.flush(); e && !first_error) first_error = e;
-  return first_error;
+    if (auto e = sink_.flush(); !e.ok() && !first_error) first_error = e.error();
+  if (first_error) return *first_error;
+  return {};
 }
 
 }  // namespace actionpool::perception

@@ -68,7 +68,7 @@ void set_world_estimate(wm::Object& o, const ObjectObservation& obs) {
 
 WorldModelSink::WorldModelSink(wm::WorldModel& model, Options options) : model_(model), options_(options) {}
 
-std::variant<Id, proto::Error> WorldModelSink::resolve(const ObjectObservation& obs, bool* created) {
+proto::Result<Id> WorldModelSink::resolve(const ObjectObservation& obs, bool* created) {
   *created = false;
   if (obs.object_id) return *obs.object_id;
   if (auto it = keys_.find(obs.track_key); it != keys_.end()) return it->second;
@@ -99,8 +99,8 @@ ObserveResult WorldModelSink::observe(const ObjectObservation& obs) {
     if (!std::isfinite(v)) return sink_error("observation of " + describe(obs) + " has a non-finite value");
   bool created = false;
   auto id = resolve(obs, &created);
-  if (auto* e = std::get_if<proto::Error>(&id)) return *e;
-  const Id object = std::get<Id>(id);
+  if (!id.ok()) return id.error();
+  const Id object = id.value();
   if (created) return object;
   if (obs.filtered) {
     replace_.emplace_back(object, obs);
@@ -113,7 +113,7 @@ ObserveResult WorldModelSink::observe(const ObjectObservation& obs) {
   return object;
 }
 
-std::optional<proto::Error> WorldModelSink::flush() {
+proto::Status WorldModelSink::flush() {
   std::optional<proto::Error> first;
   if (!batch_.empty()) {
     const std::size_t n = batch_.size();
@@ -151,10 +151,11 @@ std::optional<proto::Error> WorldModelSink::flush() {
     auto r = model_.observe(fallback, options_.durable);
     if (!r.ok() && !first) first = proto::with_source(r.error(), "world-model sink");
   }
-  return first;
+  if (first) return *first;
+  return {};
 }
 
-std::optional<proto::Error> WorldModelSink::store_texture(const TextureObservation& tex) {
+proto::Status WorldModelSink::store_texture(const TextureObservation& tex) {
   if (auto why = detail::check_image(tex.image))
     return sink_error("texture for object " + std::to_string(tex.object_id) + ": " + *why);
   cv::Mat img = detail::view(tex.image);
@@ -177,7 +178,7 @@ std::optional<proto::Error> WorldModelSink::store_texture(const TextureObservati
   if (auto stored = model_.set_picture(tex.object_id, tex.front ? wm::PictureSide::Front : wm::PictureSide::Back, bytes);
       !stored.ok())
     return proto::with_source(stored.error(), "world-model sink");
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace actionpool::perception

@@ -63,11 +63,11 @@ int main() {
     spec.picture = synth::to_hal(synth::textured_picture(5));
     spec.width_m = 0.4;
     auto built = ObjectModel::build(spec);
-    if (!std::holds_alternative<ObjectModel>(built)) {
-      std::printf("sift_model error=\"%s\"\n", std::get<proto::Error>(built).message.c_str());
+    if (!built.ok()) {
+      std::printf("sift_model error=\"%s\"\n", built.error().message.c_str());
       return 1;
     }
-    const auto& model = std::get<ObjectModel>(built);
+    const auto& model = built.value();
     std::printf("sift_model build_ms=%.1f points=%zu descriptors=%zu\n", ms_since(t0), model.reference_points(),
                 model.descriptors());
     std::vector<double> total, extract, match;
@@ -85,7 +85,7 @@ int main() {
       auto feats = ImageFeatures::extract(frame);
       const double e = ms_since(t1);
       const auto t2 = Clock::now();
-      const auto r = find_object(model, std::get<ImageFeatures>(feats), frame);
+      const auto r = find_object(model, feats.value(), frame);
       const double m = ms_since(t2);
       found += std::holds_alternative<ObjectSighting>(r) ? 1 : 0;
       extract.push_back(e);

@@ -30,12 +30,12 @@ struct FailingAgent final : PerceptionAgent {
   int starts = 0;
   bool fail_start = true;
   FailingAgent() : PerceptionAgent("flaky", 1.0) {}
-  std::optional<proto::Error> on_start(double) override {
+  proto::Status on_start(double) override {
     ++starts;
     if (fail_start) return error("no camera yet");
-    return std::nullopt;
+    return {};
   }
-  std::optional<proto::Error> on_step(double) override { throw std::runtime_error("boom"); }
+  proto::Status on_step(double) override { throw std::runtime_error("boom"); }
 };
 }  // namespace
 
@@ -45,16 +45,16 @@ TEST_CASE("an agent with no demand does not run; first demand starts it, last re
   RecordingSink sink;
   PoseForwarder pose(loc, sink, 0.1);
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(pose));
+  REQUIRE(attention.add(pose).ok());
 
   loop.run_for(5.0);
   CHECK_FALSE(attention.running("pose_forwarder"));
   CHECK(sink.observations().empty());
   CHECK(attention.status("pose_forwarder")->reason == "stopped: no demand");
 
-  REQUIRE_FALSE(attention.demand("pose_forwarder", "EL robot_moved"));
+  REQUIRE(attention.demand("pose_forwarder", "EL robot_moved").ok());
   CHECK(attention.running("pose_forwarder"));
-  REQUIRE_FALSE(attention.demand("pose_forwarder", "Action 7"));
+  REQUIRE(attention.demand("pose_forwarder", "Action 7").ok());
   loop.run_for(1.0);
   // Steps at t = 5.0, 5.1, ..., 6.0 (the one at 6.0 runs when time reaches it).
   const auto after_first_second = sink.observations().size();
@@ -75,10 +75,10 @@ TEST_CASE("an agent with no demand does not run; first demand starts it, last re
   CHECK(o.var(2) == 0);                       // z unknown
   CHECK(o.vx == doctest::Approx(0.5));
 
-  REQUIRE_FALSE(attention.release("pose_forwarder", "EL robot_moved"));
+  REQUIRE(attention.release("pose_forwarder", "EL robot_moved").ok());
   loop.run_for(1.0);
   CHECK(attention.running("pose_forwarder"));  // Action 7 still needs it
-  REQUIRE_FALSE(attention.release("pose_forwarder", "Action 7"));
+  REQUIRE(attention.release("pose_forwarder", "Action 7").ok());
   CHECK_FALSE(attention.running("pose_forwarder"));
   const auto written = sink.observations().size();
   loop.run_for(10.0);
@@ -86,7 +86,7 @@ TEST_CASE("an agent with no demand does not run; first demand starts it, last re
   CHECK(loop.pending() == 0);  // no timer left behind
 
   // Restart on a new demand.
-  REQUIRE_FALSE(attention.demand("pose_forwarder", "EL again"));
+  REQUIRE(attention.demand("pose_forwarder", "EL again").ok());
   loop.run_for(0.35);
   CHECK(sink.observations().size() > written);
 }
@@ -97,10 +97,10 @@ TEST_CASE("demands nest and release_all drops what an ended EL held") {
   RecordingSink sink;
   PoseForwarder pose(loc, sink, 0.1);
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(pose));
-  REQUIRE_FALSE(attention.demand("pose_forwarder", "EL a"));
-  REQUIRE_FALSE(attention.demand("pose_forwarder", "EL a"));
-  REQUIRE_FALSE(attention.release("pose_forwarder", "EL a"));
+  REQUIRE(attention.add(pose).ok());
+  REQUIRE(attention.demand("pose_forwarder", "EL a").ok());
+  REQUIRE(attention.demand("pose_forwarder", "EL a").ok());
+  REQUIRE(attention.release("pose_forwarder", "EL a").ok());
   CHECK(attention.running("pose_forwarder"));
   CHECK(attention.status("pose_forwarder")->demands.at("EL a") == 1);
   CHECK(attention.release_all("EL a") == 1);
@@ -113,18 +113,18 @@ TEST_CASE("bad requests are errors that name what is wrong and change nothing") 
   RecordingSink sink;
   PoseForwarder pose(loc, sink);
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(pose));
+  REQUIRE(attention.add(pose).ok());
   auto e = attention.add(pose);
-  REQUIRE(e);
-  CHECK(e->message == "a perception agent named 'pose_forwarder' is already added");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "a perception agent named 'pose_forwarder' is already added");
   e = attention.demand("sonar", "EL x");
-  REQUIRE(e);
-  CHECK(e->message == "unknown perception agent 'sonar'");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "unknown perception agent 'sonar'");
   e = attention.release("pose_forwarder", "EL never");
-  REQUIRE(e);
-  CHECK(e->message == "'EL never' holds no demand on perception agent 'pose_forwarder'");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "'EL never' holds no demand on perception agent 'pose_forwarder'");
   e = attention.demand("pose_forwarder", "");
-  REQUIRE(e);
+  REQUIRE(!e.ok());
   CHECK_FALSE(attention.running("pose_forwarder"));
   CHECK(attention.status().size() == 1);
   CHECK_FALSE(attention.status("sonar"));
@@ -134,8 +134,8 @@ TEST_CASE("a failing start is retried while demanded; a throwing step is reporte
   hal::VirtualLoop loop;
   FailingAgent flaky;
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(flaky));
-  REQUIRE_FALSE(attention.demand("flaky", "Action 3"));
+  REQUIRE(attention.add(flaky).ok());
+  REQUIRE(attention.demand("flaky", "Action 3").ok());
   CHECK_FALSE(attention.running("flaky"));
   CHECK(attention.status("flaky")->reason == "demanded by Action 3 but not started: no camera yet");
   loop.run_for(2.5);
@@ -146,7 +146,7 @@ TEST_CASE("a failing start is retried while demanded; a throwing step is reporte
   CHECK(flaky.steps() >= 1);
   REQUIRE(flaky.last_error());
   CHECK(flaky.last_error()->message == "step threw: boom");
-  REQUIRE_FALSE(attention.release("flaky", "Action 3"));
+  REQUIRE(attention.release("flaky", "Action 3").ok());
   CHECK(loop.pending() == 0);
 }
 
@@ -156,12 +156,12 @@ TEST_CASE("the lifecycle refuses a step while stopped") {
   RecordingSink sink;
   PoseForwarder pose(loc, sink);
   auto e = pose.step(0);
-  REQUIRE(e);
-  CHECK(e->message == "step() on a stopped agent");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "step() on a stopped agent");
   CHECK(sink.observations().empty());
-  REQUIRE_FALSE(pose.start(0));
-  REQUIRE_FALSE(pose.step(0));
-  REQUIRE_FALSE(pose.step(0));  // same stamp: forwarded once
+  REQUIRE(pose.start(0).ok());
+  REQUIRE(pose.step(0).ok());
+  REQUIRE(pose.step(0).ok());  // same stamp: forwarded once
   CHECK(pose.forwarded() == 1);
   pose.stop(0);
   CHECK(pose.state() == AgentState::Stopped);

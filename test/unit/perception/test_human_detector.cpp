@@ -109,7 +109,7 @@ TEST_CASE("the detector agent writes confirmed humans with covariance, velocity 
   } laser;
   RecordingSink sink;
   LaserHumanDetector agent(laser, sink);
-  REQUIRE_FALSE(agent.start(0));
+  REQUIRE(agent.start(0).ok());
   std::mt19937 rng(4);
   synth::Scene room;
   room.walls = synth::room(8, 6);
@@ -119,8 +119,8 @@ TEST_CASE("the detector agent writes confirmed humans with covariance, velocity 
     synth::Scene scene = room;
     for (const auto& leg : w.legs(t)) scene.circles.push_back(leg);
     laser.next = synth::cast(scene, {0.5, 3.0, 0.0}, t, rng);
-    CHECK_FALSE(agent.step(t));
-    CHECK_FALSE(agent.step(t));  // same scan again: nothing new is written
+    CHECK(agent.step(t).ok());
+    CHECK(agent.step(t).ok());  // same scan again: nothing new is written
   }
   CHECK(agent.scans() == 50);
   REQUIRE_FALSE(sink.observations().empty());
@@ -141,7 +141,7 @@ TEST_CASE("the detector agent writes confirmed humans with covariance, velocity 
     laser.next.stamp = 99;
     laser.next.angle_increment = 0;
     const auto e = agent.step(99);
-    REQUIRE(e);
-    CHECK(e->message.find("angle_increment") != std::string::npos);
+    REQUIRE(!e.ok());
+    CHECK(e.error().message.find("angle_increment") != std::string::npos);
   }
 }

@@ -26,8 +26,8 @@ const ObjectModel& model() {
     spec.picture = synth::to_hal(synth::textured_picture(5));
     spec.width_m = kWidth;
     auto r = ObjectModel::build(spec);
-    REQUIRE(std::holds_alternative<ObjectModel>(r));
-    return std::get<ObjectModel>(r);
+    REQUIRE(r.ok());
+    return r.value();
   }();
   return m;
 }
@@ -66,22 +66,22 @@ TEST_CASE("bad reference pictures are refused with the reason") {
   spec.name = "blank";
   spec.width_m = 0.3;
   auto r = ObjectModel::build(spec);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message == "object model 'blank': image is 0x0");
+  REQUIRE(!r.ok());
+  CHECK(r.error().message == "object model 'blank': image is 0x0");
   spec.picture = synth::to_hal(cv::Mat(100, 100, CV_8UC3, cv::Scalar(128, 128, 128)));
   r = ObjectModel::build(spec);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message.find("it needs texture") != std::string::npos);
+  REQUIRE(!r.ok());
+  CHECK(r.error().message.find("it needs texture") != std::string::npos);
   spec.picture = synth::to_hal(synth::textured_picture(1));
   spec.width_m = -1;
   r = ObjectModel::build(spec);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message.find("width_m must be > 0") != std::string::npos);
+  REQUIRE(!r.ok());
+  CHECK(r.error().message.find("width_m must be > 0") != std::string::npos);
   spec.width_m = 0.3;
   spec.picture.bgr.pop_back();
   r = ObjectModel::build(spec);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message.find("not width*height*3") != std::string::npos);
+  REQUIRE(!r.ok());
+  CHECK(r.error().message.find("not width*height*3") != std::string::npos);
 }
 
 TEST_CASE("the object is found and placed from scale ratio and bearing") {
@@ -103,8 +103,8 @@ TEST_CASE("the object is found and placed from scale ratio and bearing") {
     const double oz = 1.1;
     synth::render_picture(frame, picture, kWidth, ox, oy, oz, dir + std::numbers::pi + c.slant);
     auto feats = ImageFeatures::extract(frame);
-    REQUIRE(std::holds_alternative<ImageFeatures>(feats));
-    const auto res = find_object(model(), std::get<ImageFeatures>(feats), frame);
+    REQUIRE(feats.ok());
+    const auto res = find_object(model(), feats.value(), frame);
     if (const auto* miss = std::get_if<SearchMiss>(&res)) FAIL_CHECK("not found: " << miss->reason);
     REQUIRE(std::holds_alternative<ObjectSighting>(res));
     const auto& s = std::get<ObjectSighting>(res);
@@ -127,16 +127,16 @@ TEST_CASE("a frame without the object is a miss with a reason") {
   auto frame = camera_frame({0, 0, 0}, 0, 0);
   synth::render_picture(frame, synth::textured_picture(77), kWidth, 2.0, 0.0, 1.0, std::numbers::pi);
   auto feats = ImageFeatures::extract(frame);
-  REQUIRE(std::holds_alternative<ImageFeatures>(feats));
-  CHECK(std::get<ImageFeatures>(feats).size() > 20);
-  const auto res = find_object(model(), std::get<ImageFeatures>(feats), frame);
+  REQUIRE(feats.ok());
+  CHECK(feats.value().size() > 20);
+  const auto res = find_object(model(), feats.value(), frame);
   REQUIRE(std::holds_alternative<SearchMiss>(res));
   CHECK_FALSE(std::get<SearchMiss>(res).reason.empty());
   hal::Image broken = frame;
   broken.bgr.resize(10);
   auto bad = ImageFeatures::extract(broken);
-  REQUIRE(std::holds_alternative<proto::Error>(bad));
-  CHECK(std::get<proto::Error>(bad).message.find("camera frame:") == 0);
+  REQUIRE(!bad.ok());
+  CHECK(bad.error().message.find("camera frame:") == 0);
 }
 
 TEST_CASE("the search agent writes the sighting as an observation of the model's object") {
@@ -150,8 +150,8 @@ TEST_CASE("the search agent writes the sighting as an observation of the model's
   synth::render_picture(camera.frame, synth::textured_picture(5), kWidth, ox, oy, 1.1, cam.yaw + std::numbers::pi);
   RecordingSink sink;
   ObjectSearchAgent agent(camera, sink, {model()});
-  REQUIRE_FALSE(agent.start(0));
-  REQUIRE_FALSE(agent.step(0));
+  REQUIRE(agent.start(0).ok());
+  REQUIRE(agent.step(0).ok());
   REQUIRE(sink.observations().size() == 1);
   const auto& o = sink.observations()[0];
   CHECK(o.object_id == 42);
@@ -177,10 +177,10 @@ TEST_CASE("an object the world model puts in the frame but that is not found is 
   synth::render_picture(camera.frame, synth::textured_picture(77), kWidth, 2.0, 0.0, 1.0, std::numbers::pi);  // another picture
   RecordingSink sink;
   ObjectSearchAgent agent(camera, sink, {model()}, SearchParams{}, 0.5, &locator);
-  REQUIRE_FALSE(agent.start(0));
+  REQUIRE(agent.start(0).ok());
 
   locator.pose = hal::ObjectPose{2.5, 0.2, 1.0};  // in front of the camera, ~120 px wide
-  REQUIRE_FALSE(agent.step(0));
+  REQUIRE(agent.step(0).ok());
   REQUIRE(sink.observations().size() == 1);
   CHECK(sink.observations()[0].evidence == Evidence::Missed);
   CHECK(sink.observations()[0].object_id == 42);
@@ -191,11 +191,11 @@ TEST_CASE("an object the world model puts in the frame but that is not found is 
                                 hal::ObjectPose{12.0, 0.0, 1.0}}) {  // too far to be found (26 px)
     sink.clear();
     locator.pose = elsewhere;
-    REQUIRE_FALSE(agent.step(1));
+    REQUIRE(agent.step(1).ok());
     CHECK(sink.observations().empty());
   }
   sink.clear();
   locator.pose.reset();  // unknown to the world model
-  REQUIRE_FALSE(agent.step(2));
+  REQUIRE(agent.step(2).ok());
   CHECK(sink.observations().empty());
 }

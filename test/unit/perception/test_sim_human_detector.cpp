@@ -122,8 +122,8 @@ SimRun run(bool humans, double duration, double omega, std::uint64_t seed) {
   RecordingSink sink;
   LaserHumanDetector detector(*robot.laser(), sink);
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(detector));
-  REQUIRE_FALSE(attention.demand("laser_human_detector", "EL human_entered"));
+  REQUIRE(attention.add(detector).ok());
+  REQUIRE(attention.demand("laser_human_detector", "EL human_entered").ok());
   auto& sim = robot.simulator();
   sim.command_velocity(0, 0, omega);  // a slowly turning robot sees the room from all sides
   synth::TrackingScorer scorer;

@@ -52,8 +52,8 @@ ObjectModel poster_model() {
   spec.picture.height = pic.rows;
   spec.picture.bgr.assign(pic.data, pic.data + pic.total() * 3);
   auto r = ObjectModel::build(spec);
-  REQUIRE(std::holds_alternative<ObjectModel>(r));
-  return std::get<ObjectModel>(r);
+  REQUIRE(r.ok());
+  return r.value();
 }
 
 }  // namespace
@@ -87,10 +87,10 @@ TEST_CASE("the object search agent finds the simulated object and places it") {
     RecordingSink sink;
     ObjectSearchAgent agent(camera, sink, {model});
     AttentionController attention(loop);
-    REQUIRE_FALSE(attention.add(agent));
-    REQUIRE_FALSE(attention.demand("object_search", "Action search_for_object"));
+    REQUIRE(attention.add(agent).ok());
+    REQUIRE(attention.demand("object_search", "Action search_for_object").ok());
     loop.run_for(0.01);
-    REQUIRE_FALSE(attention.release("object_search", "Action search_for_object"));
+    REQUIRE(attention.release("object_search", "Action search_for_object").ok());
     CAPTURE(c.robot.x);
     CAPTURE(c.robot.y);
     REQUIRE(agent.last_results().size() == 1);
@@ -128,8 +128,8 @@ TEST_CASE("looking away from the object gives no observation") {
   loop.run_for(3.0);
   RecordingSink sink;
   ObjectSearchAgent agent(camera, sink, {poster_model()});
-  REQUIRE_FALSE(agent.start(loop.now()));
-  REQUIRE_FALSE(agent.step(loop.now()));
+  REQUIRE(agent.start(loop.now()).ok());
+  REQUIRE(agent.step(loop.now()).ok());
   CHECK(sink.observations().empty());
   REQUIRE(std::holds_alternative<SearchMiss>(agent.last_results().at(0)));
 }

@@ -31,10 +31,10 @@ struct FlakySink final : ObservationSink {
   int fail_first = 0;
   std::vector<TextureObservation> stored;
   ObserveResult observe(const ObjectObservation&) override { return Id{0}; }
-  std::optional<proto::Error> store_texture(const TextureObservation& t) override {
+  proto::Status store_texture(const TextureObservation& t) override {
     if (fail_first-- > 0) return proto::Error{"database unavailable", proto::Severity::Recoverable, "test"};
     stored.push_back(t);
-    return std::nullopt;
+    return {};
   }
 };
 }  // namespace
@@ -44,13 +44,13 @@ TEST_CASE("a queued texture is written only once the writer runs, at the wall's 
   RecordingSink sink;
   TextureWriter writer(sink);
   AttentionController attention(loop);
-  REQUIRE_FALSE(attention.add(writer));
+  REQUIRE(attention.add(writer).ok());
   // Stitched 400x100 px for a 4 m x 2 m wall: the texture is resampled to 400x200.
-  REQUIRE_FALSE(writer.submit({17, true, gradient(400, 100), 4.0, 2.0}));
+  REQUIRE(writer.submit({17, true, gradient(400, 100), 4.0, 2.0}).ok());
   loop.run_for(5);
   CHECK(sink.textures().empty());  // no demand, no writing
   CHECK(writer.pending() == 1);
-  REQUIRE_FALSE(attention.demand("texture_writer", "Action texture_wall_17"));
+  REQUIRE(attention.demand("texture_writer", "Action texture_wall_17").ok());
   loop.run_for(0.1);
   REQUIRE(sink.textures().size() == 1);
   const auto& t = sink.textures()[0];
@@ -72,23 +72,23 @@ TEST_CASE("a queued texture is written only once the writer runs, at the wall's 
 TEST_CASE("large textures are bounded; bad jobs are refused with the reason") {
   RecordingSink sink;
   TextureWriter writer(sink, TextureWriterParams{1000, 1000, 3});
-  REQUIRE_FALSE(writer.submit({20, false, gradient(3000, 600), 0, 0}));
-  REQUIRE_FALSE(writer.start(0));
-  REQUIRE_FALSE(writer.step(0));
+  REQUIRE(writer.submit({20, false, gradient(3000, 600), 0, 0}).ok());
+  REQUIRE(writer.start(0).ok());
+  REQUIRE(writer.step(0).ok());
   REQUIRE(sink.textures().size() == 1);
   CHECK(sink.textures()[0].image.width == 1000);
   CHECK(sink.textures()[0].image.height == 200);
   CHECK_FALSE(sink.textures()[0].front);
 
   auto e = writer.submit({21, true, hal::Image{}, 0, 0});
-  REQUIRE(e);
-  CHECK(e->message == "texture for object 21: image is 0x0");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "texture for object 21: image is 0x0");
   e = writer.submit({1, true, gradient(10, 10), 0, 0});
-  REQUIRE(e);
-  CHECK(e->message.find("ids 0 (world) and 1 (robot)") != std::string::npos);
+  REQUIRE(!e.ok());
+  CHECK(e.error().message.find("ids 0 (world) and 1 (robot)") != std::string::npos);
   e = writer.submit({22, true, gradient(10, 10), 3.0, 0});
-  REQUIRE(e);
-  CHECK(e->message.find("is not positive") != std::string::npos);
+  REQUIRE(!e.ok());
+  CHECK(e.error().message.find("is not positive") != std::string::npos);
   CHECK(writer.pending() == 0);
 }
 
@@ -96,18 +96,18 @@ TEST_CASE("a failed write is retried, then reported") {
   FlakySink sink;
   sink.fail_first = 1;
   TextureWriter writer(sink, TextureWriterParams{4096, 4096, 2});
-  REQUIRE_FALSE(writer.start(0));
-  REQUIRE_FALSE(writer.submit({30, true, gradient(8, 8), 0, 0}));
-  CHECK_FALSE(writer.step(0));  // first attempt fails quietly, kept for retry
+  REQUIRE(writer.start(0).ok());
+  REQUIRE(writer.submit({30, true, gradient(8, 8), 0, 0}).ok());
+  CHECK(writer.step(0).ok());  // first attempt fails quietly, kept for retry
   CHECK(writer.pending() == 1);
-  CHECK_FALSE(writer.step(1));
+  CHECK(writer.step(1).ok());
   CHECK(sink.stored.size() == 1);
   sink.fail_first = 5;
-  REQUIRE_FALSE(writer.submit({31, true, gradient(8, 8), 0, 0}));
-  CHECK_FALSE(writer.step(2));
+  REQUIRE(writer.submit({31, true, gradient(8, 8), 0, 0}).ok());
+  CHECK(writer.step(2).ok());
   auto e = writer.step(3);
-  REQUIRE(e);
-  CHECK(e->message == "database unavailable");
+  REQUIRE(!e.ok());
+  CHECK(e.error().message == "database unavailable");
   REQUIRE(writer.failures().size() == 1);
   CHECK(writer.failures()[0].object_id == 31);
   CHECK(writer.pending() == 0);

@@ -53,8 +53,8 @@ TEST_CASE("the pose forwarder updates the robot object") {
   loc.est.covariance = {0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.004};
   loc.est.velocity = {0.3, 0.1, 0.05};
   PoseForwarder pose(loc, sink);
-  REQUIRE_FALSE(pose.start(101));
-  REQUIRE_FALSE(pose.step(101));
+  REQUIRE(pose.start(101).ok());
+  REQUIRE(pose.step(101).ok());
   CHECK(sink.pending() == 0);  // flushed with the frame
   auto robot = f.model.get(hal::kRobotId);
   REQUIRE(robot.ok());
@@ -71,7 +71,7 @@ TEST_CASE("a tracked human becomes a human object that follows the track") {
   WorldModelSink sink(f.model);
   ScriptedLaser laser;
   LaserHumanDetector det(laser, sink);
-  REQUIRE_FALSE(det.start(0));
+  REQUIRE(det.start(0).ok());
   std::mt19937 rng(8);
   synth::Scene room;
   room.walls = synth::room(8, 6);
@@ -82,7 +82,7 @@ TEST_CASE("a tracked human becomes a human object that follows the track") {
     for (const auto& leg : w.legs(t - 100)) scene.circles.push_back(leg);
     laser.next = synth::cast(scene, {0.5, 3.0, 0.0}, t, rng);
     const auto e = det.step(t);
-    REQUIRE_MESSAGE(!e, (e ? e->message : ""));
+    REQUIRE_MESSAGE(e.ok(), (e.ok() ? std::string() : e.error().message));
   }
   auto humans = f.model.by_class("human");
   REQUIRE(humans.ok());
@@ -106,10 +106,10 @@ TEST_CASE("a tracked human becomes a human object that follows the track") {
   o.set_cov(0, 0, 0.01);
   o.set_cov(1, 1, 0.01);
   auto id = again.observe(o);
-  REQUIRE(std::holds_alternative<Id>(id));
-  CHECK(std::get<Id>(id) == h.id);
+  REQUIRE(id.ok());
+  CHECK(id.value() == h.id);
   CHECK(again.created() == 0);
-  CHECK_FALSE(again.flush());
+  CHECK(again.flush().ok());
 }
 
 TEST_CASE("a stitched wall image becomes the wall's front picture") {
@@ -131,10 +131,10 @@ TEST_CASE("a stitched wall image becomes the wall's front picture") {
   stitched.width = big.cols;
   stitched.height = big.rows;
   stitched.bgr.assign(big.data, big.data + big.total() * 3);
-  REQUIRE_FALSE(writer.submit({created->id, true, stitched, 4.0, 2.0}));
-  REQUIRE_FALSE(writer.start(0));
+  REQUIRE(writer.submit({created->id, true, stitched, 4.0, 2.0}).ok());
+  REQUIRE(writer.start(0).ok());
   const auto e = writer.step(0);
-  REQUIRE_MESSAGE(!e, (e ? e->message : ""));
+  REQUIRE_MESSAGE(e.ok(), (e.ok() ? std::string() : e.error().message));
   CHECK(writer.written() == 1);
   auto pic = f.model.picture(created->id, wm::PictureSide::Front);
   REQUIRE(pic.ok());
@@ -162,11 +162,11 @@ TEST_CASE("refused observations are errors naming the object; the rest is applie
   ObjectObservation good = bad;
   good.object_id = created->id;
   good.x = 1.5;
-  REQUIRE(std::holds_alternative<Id>(sink.observe(bad)));
-  REQUIRE(std::holds_alternative<Id>(sink.observe(good)));
+  REQUIRE(sink.observe(bad).ok());
+  REQUIRE(sink.observe(good).ok());
   const auto e = sink.flush();
-  REQUIRE(e);
-  CHECK(e->message.find("1 of 2 observations refused; first (object 999)") == 0);
+  REQUIRE(!e.ok());
+  CHECK(e.error().message.find("1 of 2 observations refused; first (object 999)") == 0);
   auto stored = f.model.get(created->id);
   REQUIRE(stored.ok());
   CHECK(stored->world.pose.x == doctest::Approx(1.5).epsilon(0.01));  // fused: the measurement dominates
@@ -174,14 +174,14 @@ TEST_CASE("refused observations are errors naming the object; the rest is applie
   ObjectObservation nan = good;
   nan.x = std::nan("");
   auto r = sink.observe(nan);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message == "observation of object " + std::to_string(created->id) + " has a non-finite value");
+  REQUIRE(!r.ok());
+  CHECK(r.error().message == "observation of object " + std::to_string(created->id) + " has a non-finite value");
   ObjectObservation miss;
   miss.track_key = "laser_humans/77";
   miss.cls = "human";
   miss.evidence = Evidence::Missed;
   r = sink.observe(miss);
-  REQUIRE(std::holds_alternative<proto::Error>(r));
-  CHECK(std::get<proto::Error>(r).message == "a miss for track 'laser_humans/77', which the world model has no object for");
+  REQUIRE(!r.ok());
+  CHECK(r.error().message == "a miss for track 'laser_humans/77', which the world model has no object for");
   CHECK(sink.pending() == 0);
 }

@@ -11,6 +11,7 @@
 
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/perception/perception_agent.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -33,11 +34,11 @@ class AttentionController {
   AttentionController& operator=(const AttentionController&) = delete;
 
   // The agent must outlive the controller. A second agent with the same name is refused.
-  std::optional<proto::Error> add(PerceptionAgent& agent);
+  proto::Status add(PerceptionAgent& agent);
 
   // `who` names the EL or Action; demands nest (two demands need two releases).
-  std::optional<proto::Error> demand(std::string_view agent, std::string_view who);
-  std::optional<proto::Error> release(std::string_view agent, std::string_view who);
+  proto::Status demand(std::string_view agent, std::string_view who);
+  proto::Status release(std::string_view agent, std::string_view who);
   // An EL or Action ended: drop every demand it holds, on every agent. Returns how many.
   int release_all(std::string_view who);
 

@@ -11,6 +11,7 @@
 #include "actionpool/perception/observation_sink.hpp"
 #include "actionpool/perception/perception_agent.hpp"
 #include "actionpool/perception/scan_segmentation.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -46,8 +47,8 @@ class LaserHumanDetector final : public PerceptionAgent {
   static std::string track_key(int track_id) { return "laser_humans/" + std::to_string(track_id); }
 
  protected:
-  std::optional<proto::Error> on_start(double now) override;
-  std::optional<proto::Error> on_step(double now) override;
+  proto::Status on_start(double now) override;
+  proto::Status on_step(double now) override;
 
  private:
   ObjectObservation observation(const HumanTrack& track, double stamp, bool ended) const;

@@ -9,11 +9,10 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "actionpool/hal/sensors.hpp"
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/model.hpp"
 
 namespace actionpool::perception {
@@ -38,7 +37,7 @@ struct ObjectModelSpec {
 class ObjectModel {
  public:
   struct Impl;
-  static std::variant<ObjectModel, proto::Error> build(const ObjectModelSpec& spec);
+  static proto::Result<ObjectModel> build(const ObjectModelSpec& spec);
 
   const std::optional<proto::Id>& object_id() const;
   const std::string& name() const;

@@ -12,6 +12,7 @@
 
 #include "actionpool/hal/sensors.hpp"
 #include "actionpool/perception/object_model.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -33,7 +34,7 @@ struct SearchParams {
 class ImageFeatures {
  public:
   struct Impl;
-  static std::variant<ImageFeatures, proto::Error> extract(const hal::Image& image, int max_features = 0);
+  static proto::Result<ImageFeatures> extract(const hal::Image& image, int max_features = 0);
   std::size_t size() const;
   const Impl& impl() const { return *impl_; }
 

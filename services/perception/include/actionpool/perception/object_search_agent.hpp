@@ -10,6 +10,7 @@
 #include "actionpool/perception/object_search.hpp"
 #include "actionpool/perception/observation_sink.hpp"
 #include "actionpool/perception/perception_agent.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -22,7 +23,7 @@ class ObjectSearchAgent final : public PerceptionAgent {
   std::uint64_t frames() const { return frames_; }
 
  protected:
-  std::optional<proto::Error> on_step(double now) override;
+  proto::Status on_step(double now) override;
 
  private:
   bool expected_in_view(const ObjectModel& model, const hal::Image& frame) const;

@@ -6,11 +6,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "actionpool/hal/sensors.hpp"
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 #include "actionpool/proto/model.hpp"
 
 namespace actionpool::perception {
@@ -67,15 +66,15 @@ struct TextureObservation {
 };
 
 // The world-model object an observation landed on, or why it did not.
-using ObserveResult = std::variant<Id, proto::Error>;
+using ObserveResult = proto::Result<Id>;
 
 class ObservationSink {
  public:
   virtual ~ObservationSink() = default;
   virtual ObserveResult observe(const ObjectObservation& obs) = 0;
-  virtual std::optional<proto::Error> store_texture(const TextureObservation& tex) = 0;
+  virtual proto::Status store_texture(const TextureObservation& tex) = 0;
   // End of one sensor frame: a sink that batches writes commits here (SPEC §9: batched commits).
-  virtual std::optional<proto::Error> flush() { return std::nullopt; }
+  virtual proto::Status flush() { return {}; }
 };
 
 }  // namespace actionpool::perception

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "actionpool/proto/error.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -33,13 +33,13 @@ class PerceptionAgent {
   // Lifecycle. start() on a running agent and stop() on a stopped one do nothing; step() on a
   // stopped agent is refused with an error (the framework never does it). Hook errors are kept in
   // last_error(); a failed start leaves the agent stopped.
-  std::optional<proto::Error> start(double now);
-  std::optional<proto::Error> step(double now);
+  proto::Status start(double now);
+  proto::Status step(double now);
   void stop(double now);
 
  protected:
-  virtual std::optional<proto::Error> on_start(double /*now*/) { return std::nullopt; }
-  virtual std::optional<proto::Error> on_step(double now) = 0;
+  virtual proto::Status on_start(double /*now*/) { return {}; }
+  virtual proto::Status on_step(double now) = 0;
   virtual void on_stop(double /*now*/) {}
   proto::Error error(std::string message, proto::Severity severity = proto::Severity::Recoverable) const;
 

@@ -4,6 +4,7 @@
 #include "actionpool/hal/sensors.hpp"
 #include "actionpool/perception/observation_sink.hpp"
 #include "actionpool/perception/perception_agent.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -13,8 +14,8 @@ class PoseForwarder final : public PerceptionAgent {
   std::uint64_t forwarded() const { return forwarded_; }
 
  protected:
-  std::optional<proto::Error> on_start(double now) override;
-  std::optional<proto::Error> on_step(double now) override;
+  proto::Status on_start(double now) override;
+  proto::Status on_step(double now) override;
 
  private:
   hal::Localization& localization_;

@@ -6,14 +6,15 @@
 #include <vector>
 
 #include "actionpool/perception/observation_sink.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
 class RecordingSink final : public ObservationSink {
  public:
   ObserveResult observe(const ObjectObservation& obs) override;
-  std::optional<proto::Error> store_texture(const TextureObservation& tex) override;
-  std::optional<proto::Error> flush() override;
+  proto::Status store_texture(const TextureObservation& tex) override;
+  proto::Status flush() override;
 
   const std::vector<ObjectObservation>& observations() const { return observations_; }
   const std::vector<TextureObservation>& textures() const { return textures_; }

@@ -11,6 +11,7 @@
 #include "actionpool/hal/sensors.hpp"
 #include "actionpool/perception/observation_sink.hpp"
 #include "actionpool/perception/perception_agent.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -36,13 +37,13 @@ class TextureWriter final : public PerceptionAgent {
  public:
   explicit TextureWriter(ObservationSink& sink, TextureWriterParams params = {}, double period = 0.5);
   // Refuses a job that can never be written (empty or inconsistent image, bad wall size).
-  std::optional<proto::Error> submit(TextureJob job);
+  proto::Status submit(TextureJob job);
   std::size_t pending() const { return queue_.size(); }
   std::size_t written() const { return written_; }
   const std::vector<TextureFailure>& failures() const { return failures_; }
 
  protected:
-  std::optional<proto::Error> on_step(double now) override;
+  proto::Status on_step(double now) override;
 
  private:
   struct Queued {

@@ -12,6 +12,7 @@
 
 #include "actionpool/perception/observation_sink.hpp"
 #include "actionpool/worldmodel/world_model.hpp"
+#include "actionpool/proto/result.hpp"
 
 namespace actionpool::perception {
 
@@ -26,14 +27,14 @@ class WorldModelSink final : public ObservationSink {
   WorldModelSink(worldmodel::WorldModel& model, Options options);
 
   ObserveResult observe(const ObjectObservation& obs) override;
-  std::optional<proto::Error> store_texture(const TextureObservation& tex) override;
-  std::optional<proto::Error> flush() override;
+  proto::Status store_texture(const TextureObservation& tex) override;
+  proto::Status flush() override;
 
   std::size_t pending() const { return batch_.size() + replace_.size(); }
   std::size_t created() const { return created_; }
 
  private:
-  std::variant<Id, proto::Error> resolve(const ObjectObservation& obs, bool* created);
+  proto::Result<Id> resolve(const ObjectObservation& obs, bool* created);
 
   worldmodel::WorldModel& model_;
   Options options_;
