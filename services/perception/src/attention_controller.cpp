@@ -73,8 +73,9 @@ int AttentionController::release_all(std::string_view who) {
 void AttentionController::update(Slot& slot) {
   const bool wanted = !slot.demands.empty();
   if (wanted && !slot.agent->running()) {
-    // A failed start (no sensor yet) is retried at the agent's period while the demand lasts.
-    slot.agent->start(loop_.now());
+    // A failed start (no sensor yet) is retried at the agent's period while the demand lasts; the
+    // agent keeps its error in last_error(), which status() reports.
+    static_cast<void>(slot.agent->start(loop_.now()));
     slot.next_due = loop_.now() + (slot.agent->running() ? 0.0 : slot.agent->period());
     schedule(slot);
   } else if (!wanted) {
@@ -95,10 +96,11 @@ void AttentionController::tick(std::size_t index) {
   slot.timer.reset();
   if (slot.demands.empty()) return;
   const double now = loop_.now();
+  // Errors stay in the agent's last_error() (reported by status()); the schedule goes on.
   if (!slot.agent->running()) {
-    slot.agent->start(now);
+    static_cast<void>(slot.agent->start(now));
   }
-  if (slot.agent->running()) slot.agent->step(now);
+  if (slot.agent->running()) static_cast<void>(slot.agent->step(now));
   // Fixed rate without drift; a step that overran its period is not caught up in a burst.
   slot.next_due += slot.agent->period();
   if (slot.next_due <= now) slot.next_due = now + slot.agent->period();
