@@ -399,7 +399,7 @@ struct Codec<T> {
         T::fields());
     Json s{{"type", "object"}, {"properties", props}, {"additionalProperties", false}};
     if (!required.empty()) s["required"] = required;
-    if constexpr (requires { T::schema_rules(); }) s.update(T::schema_rules());
+    if constexpr (requires { T::schema_rules(); }) s.merge_patch(T::schema_rules());
     return s;
   }
 
