@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config git ca-certificates
       libzmq3-dev cppzmq-dev libcpp-httplib-dev nlohmann-json3-dev libpugixml-dev
-      libpqxx-dev libeigen3-dev libopencv-dev doctest-dev postgresql espeak-ng)
+      libpqxx-dev libeigen3-dev libopencv-dev doctest-dev libvalijson-dev postgresql espeak-ng)
 [ "${1:-}" = --with-browser ] && pkgs+=(chromium nodejs npm)
 
 missing=()
