@@ -66,6 +66,7 @@ endfunction()
 
 if(ACTIONPOOL_BUILD_TESTS)
   add_subdirectory(unit)
+  add_subdirectory(service)
 endif()
 if(ACTIONPOOL_BUILD_BENCH)
   add_subdirectory(bench)

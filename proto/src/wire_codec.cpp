@@ -18,6 +18,7 @@ void escape_into(std::string& path, std::string_view key) {
 }
 
 std::string number_text(double v) {
+  if (std::floor(v) == v && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
   std::ostringstream s;
   s << v;
   return s.str();

@@ -186,6 +186,7 @@ void Loop::run() {
     }
     if (n > 0) impl_->dispatch_ready();
   }
+  impl_->stop.store(false);  // a later run() runs again
 }
 
 void Loop::stop() {

@@ -113,6 +113,7 @@ class SyncClient {
   }
   proto::Result<RawReply> call_raw(std::string type, proto::wire::Json body, CallOptions options = {});
   Loop& loop() { return loop_; }
+  Client& client() { return *client_; }  // on its loop (call_on_loop)
 
  private:
   Loop loop_;

@@ -37,7 +37,7 @@ class Loop final : public hal::EventLoop {
   // the loop goes on: one bad event does not take the service down.
   void run();
   // Returns from run() after the current callback; thread-safe, also before run() (then run()
-  // returns at once).
+  // returns at once). Once run() has returned, it may be called again.
   void stop();
   bool stopping() const;
   bool on_loop_thread() const;
