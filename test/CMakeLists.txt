@@ -64,6 +64,11 @@ function(actionpool_bench name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
 
+# The runtime's peer in another process (tests and benchmarks): a small service on a Node.
+add_executable(runtime_test_peer support/runtime/runtime_test_peer.cpp)
+target_link_libraries(runtime_test_peer PRIVATE actionpool::runtime actionpool::warnings)
+target_include_directories(runtime_test_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/runtime)
+
 if(ACTIONPOOL_BUILD_TESTS)
   add_subdirectory(unit)
   add_subdirectory(service)

@@ -1,6 +1,8 @@
 #include "actionpool/proto/wire/envelope.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 
 #include "actionpool/proto/wire/common.hpp"
 
@@ -146,13 +148,57 @@ Result<Envelope> read_envelope(std::string_view text, std::size_t total_bytes) {
                       "/v: unsupported wire version " + v->dump() + " (this node speaks version " + std::to_string(kVersion) + ")",
                       "wire");
   }
-  return decode<Envelope>(*j);
+  // The body is moved, not copied, into the envelope: it may be megabytes.
+  std::optional<Json> body;
+  if (auto b = j->find("body"); b != j->end()) {
+    body = std::move(*b);
+    *b = Json::object();
+  }
+  auto env = decode<Envelope>(*j);
+  if (env.ok() && body) env.value().body = std::move(*body);
+  return env;
 }
 
 bool is_type_name(const std::string& t) {
   return std::all_of(t.begin(), t.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
   });
+}
+
+// The event bus' hot path: the envelope exactly as encode_event writes it is read without a
+// JSON parser (only the body is parsed). Anything else — other key order, escapes, odd bytes —
+// returns nullopt and takes the general path, which also gives the precise error.
+std::optional<Event> parse_event_fast(std::string_view t) {
+  auto take = [&t](std::string_view lit) {
+    if (t.substr(0, lit.size()) != lit) return false;
+    t.remove_prefix(lit.size());
+    return true;
+  };
+  auto name = [&t](std::string& out, std::size_t min_length) {
+    const std::size_t end = t.find('"');
+    if (end == std::string_view::npos || end < min_length || end > kMaxNameLength) return false;
+    for (std::size_t i = 0; i < end; ++i)
+      if (t[i] < 0x20 || t[i] > 0x7e || t[i] == '\\') return false;
+    out.assign(t.substr(0, end));
+    t.remove_prefix(end + 1);
+    return true;
+  };
+  Event e;
+  if (!take(R"({"v":1,"type":")") || !name(e.type, 1) || !take(R"(,"from":")") || !name(e.from, 1) ||
+      !take(R"(,"stream":")") || !name(e.stream, 1) || !take(R"(,"seq":)"))
+    return std::nullopt;
+  auto [after_seq, seq_err] = std::from_chars(t.data(), t.data() + t.size(), e.seq);
+  if (seq_err != std::errc()) return std::nullopt;
+  t.remove_prefix(static_cast<std::size_t>(after_seq - t.data()));
+  if (!take(R"(,"incarnation":")") || !name(e.incarnation, 1) || !take(R"(,"time":)")) return std::nullopt;
+  auto [after_time, time_err] = std::from_chars(t.data(), t.data() + t.size(), e.time);
+  if (time_err != std::errc() || !std::isfinite(e.time)) return std::nullopt;
+  t.remove_prefix(static_cast<std::size_t>(after_time - t.data()));
+  if (!take(R"(,"body":)") || t.empty() || t.back() != '}') return std::nullopt;
+  auto body = parse_json(t.substr(0, t.size() - 1));
+  if (!body.ok() || !body->is_object()) return std::nullopt;
+  e.body = std::move(body.value());
+  return e;
 }
 
 }  // namespace
@@ -201,6 +247,9 @@ Result<Reply> parse_reply(std::string_view text, std::size_t total_bytes) {
 }
 
 Result<Event> parse_event(std::string_view text, std::size_t total_bytes) {
+  if (total_bytes <= kMaxMessageBytes) {
+    if (auto fast = parse_event_fast(text)) return std::move(*fast);
+  }
   auto env = read_envelope<EventEnvelope>(text, total_bytes);
   if (!env.ok()) return env.error();
   if (!env->body.is_object()) return bad(std::string("/body: expected an object, got ") + std::string(json_kind(env->body)));
@@ -223,10 +272,31 @@ std::string encode(const Reply& reply) {
 }
 
 std::string encode(const Event& event) {
-  Json j{{"v", kVersion},          {"type", event.type}, {"from", event.from},
-         {"stream", event.stream}, {"seq", event.seq},   {"incarnation", event.incarnation},
-         {"time", event.time},     {"body", event.body}};
-  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+  return encode_event(event.type, event.from, event.stream, event.seq, event.incarnation, event.time, event.body);
+}
+
+// Written directly, not through a JSON object of the envelope: this is the event bus' hot path.
+std::string encode_event(std::string_view type, std::string_view from, std::string_view stream, std::uint64_t seq,
+                         std::string_view incarnation, double time, const Json& body) {
+  auto str = [](std::string_view s) { return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace); };
+  std::string out;
+  out.reserve(160);
+  out += R"({"v":1,"type":)";
+  out += str(type);
+  out += R"(,"from":)";
+  out += str(from);
+  out += R"(,"stream":)";
+  out += str(stream);
+  out += R"(,"seq":)";
+  out += std::to_string(seq);
+  out += R"(,"incarnation":)";
+  out += str(incarnation);
+  out += R"(,"time":)";
+  out += Json(time).dump();
+  out += R"(,"body":)";
+  out += body.dump(-1, ' ', false, Json::error_handler_t::replace);
+  out += '}';
+  return out;
 }
 
 std::string topic(std::string_view stream, std::string_view event_name) {

@@ -228,19 +228,20 @@ struct Node::Impl : std::enable_shared_from_this<Node::Impl> {
     }
   }
 
-  std::uint64_t send_event(const std::string& topic, const wire::Event& ev, Frames frames) {
+  std::uint64_t send_event(const std::string& topic, std::string_view type, std::string_view stream, std::uint64_t seq,
+                           const wire::Json& body, Frames frames) {
     ++stats.events;
-    if (!pub) return ev.seq;
+    if (!pub) return seq;
     zmq::multipart_t out;
     out.addstr(topic);
-    out.addstr(wire::encode(ev));
+    out.addstr(wire::encode_event(type, options.name, stream, seq, incarnation, loop.now(), body));
     for (Frame& f : frames) out.addmem(f.data(), f.size());
     try {
       (void)out.send(*pub, static_cast<int>(zmq::send_flags::dontwait));
     } catch (const zmq::error_t& e) {
       log.warn("event.send_failed", {{"topic", topic}, {"what", e.what()}});
     }
-    return ev.seq;
+    return seq;
   }
 
   void beat(bool stopping) {
@@ -252,9 +253,7 @@ struct Node::Impl : std::enable_shared_from_this<Node::Impl> {
     hb.stopping = stopping;
     for (const auto& [s, n] : sequences) hb.streams.emplace(s, n);
     const std::string stream = wire::heartbeat_topic(options.name);
-    wire::Event ev{std::string(wire::Heartbeat::kType), options.name, stream, ++heartbeat_seq, incarnation, loop.now(),
-                   wire::encode(hb)};
-    send_event(stream, ev, {});
+    send_event(stream, wire::Heartbeat::kType, stream, ++heartbeat_seq, wire::encode(hb), {});
   }
 
   void schedule_heartbeat() {
@@ -349,9 +348,7 @@ std::uint64_t Node::publish(std::string_view stream, std::string_view type, std:
   ACTIONPOOL_ASSERT_ON_LOOP(impl_->loop);
   auto it = impl_->sequences.find(stream);
   if (it == impl_->sequences.end()) it = impl_->sequences.emplace(std::string(stream), 0).first;
-  wire::Event ev{std::string(type), impl_->options.name, std::string(stream), ++it->second, impl_->incarnation,
-                 impl_->loop.now(), body};
-  return impl_->send_event(wire::topic(stream, event), ev, std::move(frames));
+  return impl_->send_event(wire::topic(stream, event), type, stream, ++it->second, body, std::move(frames));
 }
 
 std::uint64_t Node::sequence(std::string_view stream) const {

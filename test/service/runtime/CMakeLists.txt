@@ -1,9 +1,6 @@
-# The service runtime over real ZeroMQ sockets, with the peer in another process where it matters.
+# The service runtime over real ZeroMQ sockets, with the peer (runtime_test_peer, test/CMakeLists.txt)
+# in another process where it matters.
 find_package(cppzmq REQUIRED)
-add_executable(runtime_test_peer runtime_test_peer.cpp)
-target_link_libraries(runtime_test_peer PRIVATE actionpool::runtime actionpool::warnings)
-target_include_directories(runtime_test_peer PRIVATE ${PROJECT_SOURCE_DIR}/test/support/runtime)
-
 actionpool_test_folder(runtime LIBS actionpool::runtime cppzmq OUT _runtime_tests)
 foreach(_t ${_runtime_tests})
   target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/test/support/runtime)

@@ -382,3 +382,35 @@ TEST_CASE("replies and events round-trip through their envelopes, and validate a
   CHECK(wire::topic("pool.base", "selected") == "pool.base.selected");
   CHECK(wire::topic(wire::wm::kStream, wire::wm::Updated::kEvent) == "wm.object.updated");
 }
+
+TEST_CASE("events parse the same whether in the encoder's layout (fast path) or any other, and bad ones fail either way") {
+  wire::Event ev{"el.value", "listener", "el", 18446744073709551615ull, "inc-7", 1e-05, Json{{"value", 0.5}}};
+  const std::string fast = wire::encode(ev);
+  auto a = wire::parse_event(fast, fast.size());
+  REQUIRE(a.ok());
+  const std::string reordered = R"({"body":{"value":0.5},"time":1e-05,"incarnation":"inc-7","seq":18446744073709551615,
+                                    "stream":"el","from":"listener","type":"el.value","v":1})";
+  auto b = wire::parse_event(reordered, reordered.size());
+  REQUIRE(b.ok());
+  CHECK(a->seq == b->seq);
+  CHECK(a->time == b->time);
+  CHECK(a->body == b->body);
+  CHECK(a->type == b->type);
+  CHECK(a->incarnation == b->incarnation);
+  // An escaped name leaves the fast path and is still read right.
+  const std::string escaped = R"({"v":1,"type":"el.value","from":"list\u0065ner","stream":"el","seq":1,"incarnation":"i","time":0,"body":{}})";
+  auto c = wire::parse_event(escaped, escaped.size());
+  REQUIRE(c.ok());
+  CHECK(c->from == "listener");
+  auto bad = [](const std::string& t) {
+    auto r = wire::parse_event(t, t.size());
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+  };
+  const std::string head = R"({"v":1,"type":"el.value","from":"listener","stream":"el",)";
+  CHECK(bad(head + R"("seq":-1,"incarnation":"i","time":0,"body":{}})") == "/seq: expected a non-negative integer, got -1");
+  CHECK(bad(head + R"("seq":1,"incarnation":"i","time":0,"body":{},"extra":2})") == "/extra: unknown field");
+  CHECK(bad(head + R"("seq":1,"incarnation":"i","time":0,"body":[]})") == "/body: expected an object, got an array");
+  CHECK(bad(head + R"("seq":1,"incarnation":"i","time":0,"body":{}}x)").rfind("malformed JSON", 0) == 0);
+  CHECK(bad(head + R"("seq":1,"incarnation":"","time":0,"body":{}})") == "/incarnation: must not be empty");
+}

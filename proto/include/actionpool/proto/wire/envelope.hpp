@@ -68,10 +68,12 @@ Result<Event> parse_event(std::string_view text, std::size_t total_bytes);
 std::string encode(const Request& request);
 std::string encode(const Reply& reply);
 std::string encode(const Event& event);
+std::string encode_event(std::string_view type, std::string_view from, std::string_view stream, std::uint64_t seq,
+                         std::string_view incarnation, double time, const Json& body);
 Json error_json(const Error& error);  // {"code","message"[,"source","severity"]}
 
-// The topic an event is published under: "<stream>.<event>" ("pool.base" + "selected"), where
-// the event name is the type without its service prefix ("pool.selected" → "selected").
+// The topic an event is published under: "<stream>.<event>", e.g. "pool.base" + "selected",
+// "wm.object" + "updated"; the event name is the type's kEvent.
 std::string topic(std::string_view stream, std::string_view event_name);
 
 }  // namespace actionpool::proto::wire

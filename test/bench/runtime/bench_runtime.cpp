@@ -1,0 +1,149 @@
+// The runtime's event bus and request round trip, each against a node in another process
+// (runtime_test_peer) over loopback TCP. Prints
+//   bus events_per_s=<x> events=<n> lost=<k> publish_per_s=<y> subscriber_cpu_us_per_event=<c>
+//   rpc p50_us=<x> p99_us=<y> n=<n>
+// Usage: bench_runtime [events] [requests]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <vector>
+
+#include "actionpool/runtime/client.hpp"
+#include "actionpool/runtime/liveness.hpp"
+#include "actionpool/runtime/subscription.hpp"
+#include "child_process.hpp"
+#include "kv_service.hpp"
+
+namespace runtime = actionpool::runtime;
+namespace kv = actionpool::test::kv;
+namespace wire = actionpool::proto::wire;
+using actionpool::test::run_until;
+
+namespace {
+
+// Counts what arrives; the subscriber's real work per event (envelope parse) is in the runtime.
+class Counter final : public runtime::Replica {
+ public:
+  actionpool::proto::Status load(const wire::Json&) override { return {}; }
+  void apply(const runtime::ReceivedEvent& e) override {
+    if (count == 0) first = runtime::Clock::wall_now();
+    last = runtime::Clock::wall_now();
+    last_seq = e.event.seq;
+    ++count;
+  }
+  std::uint64_t count = 0, last_seq = 0;
+  double first = 0, last = 0;
+};
+
+// CPU seconds of this thread: the box is shared, so wall time alone says little about cost.
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::int64_t events = argc > 1 ? std::atoll(argv[1]) : 200000;
+  const int requests = argc > 2 ? std::atoi(argv[2]) : 20000;
+
+  actionpool::test::ChildProcess peer(RUNTIME_TEST_PEER, {"--heartbeat", "0.2"}, {{"ACTIONPOOL_LOG_LEVEL", "warn"}});
+  auto line = peer.read_line(10);
+  if (!line) {
+    std::fprintf(stderr, "bench_runtime: the peer did not start\n");
+    return 1;
+  }
+  const auto endpoints = wire::Json::parse(*line);
+  runtime::Loop loop;
+
+  // ---- bus: events through the peer's PUB to a subscriber here ----
+  {
+    Counter counter;
+    runtime::SubscriptionOptions so;
+    so.events = endpoints["events"];
+    so.stream = std::string(kv::kStream);  // latest-value mode: count gaps, do not repair them
+    runtime::Subscription sub(loop, so, counter);
+    runtime::ClientOptions co;
+    co.name = "bench";
+    co.endpoint = endpoints["requests"];
+    co.timeout = 60;
+    co.retries = 0;
+    runtime::Client client(loop, co);
+    // The subscription is in place once the peer's heartbeats arrive on it (no sleep).
+    std::optional<actionpool::proto::Result<wire::NodeInfo>> ping;
+    client.call(wire::Ping{}, [&](auto r) { ping = std::move(r); });
+    run_until(loop, [&] { return ping.has_value(); }, 10);
+    runtime::Liveness live(loop);
+    live.watch(endpoints["events"], "peer");
+    run_until(loop, [&] { return live.peer("peer")->beats >= 2; }, 10);
+
+    const double t0 = runtime::Clock::wall_now();
+    const double cpu0 = thread_cpu();
+    std::optional<actionpool::proto::Result<kv::Burst::Reply>> done;
+    double published_at = 0;
+    client.call(kv::Burst{events}, [&](auto r) {
+      published_at = runtime::Clock::wall_now();
+      done = std::move(r);
+    });
+    std::uint64_t seen = 0;
+    double progress = runtime::Clock::wall_now();
+    run_until(loop, [&] {
+      if (counter.count != seen) {
+        seen = counter.count;
+        progress = runtime::Clock::wall_now();
+      }
+      const bool all = done && done->ok() && counter.last_seq >= done->value().last_seq;
+      return all || runtime::Clock::wall_now() - progress > 2.0;  // the rest was dropped
+    }, 120);
+    if (!done || !done->ok()) {
+      std::fprintf(stderr, "bench_runtime: the burst failed\n");
+      return 1;
+    }
+    const double cpu = thread_cpu() - cpu0;
+    const double span = counter.last > counter.first ? counter.last - counter.first : 1e-9;
+    std::printf("bus events_per_s=%.0f events=%llu lost=%llu publish_per_s=%.0f subscriber_cpu_us_per_event=%.2f\n",
+                static_cast<double>(counter.count) / span, static_cast<unsigned long long>(counter.count),
+                static_cast<unsigned long long>(static_cast<std::uint64_t>(events) - counter.count),
+                static_cast<double>(events) / (published_at - t0), cpu * 1e6 / static_cast<double>(std::max<std::uint64_t>(counter.count, 1)));
+  }
+
+  // ---- rpc: sequential request round trips ----
+  {
+    runtime::ClientOptions co;
+    co.name = "bench";
+    co.endpoint = endpoints["requests"];
+    co.timeout = 5;
+    co.retries = 0;
+    runtime::Client client(loop, co);
+    std::vector<double> rtt;
+    rtt.reserve(static_cast<std::size_t>(requests));
+    const kv::Echo echo{std::string(200, 'x')};  // about a pool request's size
+    int sent = 0, failed = 0;
+    std::function<void()> next = [&] {
+      const double t = runtime::Clock::wall_now();
+      client.call(echo, [&, t](actionpool::proto::Result<kv::Echo> r) {
+        if (r.ok()) rtt.push_back((runtime::Clock::wall_now() - t) * 1e6);
+        else ++failed;
+        if (++sent < requests + 200) next();
+      });
+    };
+    next();
+    run_until(loop, [&] { return sent >= requests + 200; }, 120);
+    if (rtt.size() > 200) rtt.erase(rtt.begin(), rtt.begin() + 200);  // warm-up
+    if (rtt.empty()) {
+      std::fprintf(stderr, "bench_runtime: no request succeeded\n");
+      return 1;
+    }
+    std::printf("rpc p50_us=%.1f p99_us=%.1f n=%zu failed=%d\n", percentile(rtt, 0.5), percentile(rtt, 0.99), rtt.size(), failed);
+  }
+  peer.signal(SIGTERM);
+  peer.wait(5);
+  return 0;
+}
