@@ -414,3 +414,15 @@ TEST_CASE("events parse the same whether in the encoder's layout (fast path) or 
   CHECK(bad(head + R"("seq":1,"incarnation":"i","time":0,"body":{}}x)").rfind("malformed JSON", 0) == 0);
   CHECK(bad(head + R"("seq":1,"incarnation":"","time":0,"body":{}})") == "/incarnation: must not be empty");
 }
+
+TEST_CASE("proto/WIRE.md lists every message type") {
+  std::ifstream in(std::filesystem::path(ACTIONPOOL_SOURCE_DIR) / "proto" / "WIRE.md");
+  REQUIRE(in.good());
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string doc = s.str();
+  for (const auto& t : wire::catalog()) {
+    if (t.kind == wire::Kind::Reply) continue;
+    CHECK_MESSAGE(doc.find("`" + t.name + "`") != std::string::npos, t.name << " is not in proto/WIRE.md");
+  }
+}
