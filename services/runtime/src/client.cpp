@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <map>
-#include <random>
 
 #include "actionpool/runtime/log.hpp"
 #include "sockets.hpp"
@@ -14,13 +13,6 @@ using proto::ErrorCode;
 using proto::make_error;
 
 namespace {
-
-std::string random_tag() {
-  std::random_device rd;
-  char buf[9];
-  std::snprintf(buf, sizeof buf, "%08x", rd());
-  return buf;
-}
 
 std::string ms_text(double seconds) { return std::to_string(static_cast<long long>(seconds * 1000.0 + 0.5)); }
 
@@ -51,7 +43,7 @@ struct Client::Impl : std::enable_shared_from_this<Client::Impl> {
   std::map<std::string, Pending> pending;
 
   Impl(Loop& l, ClientOptions o)
-      : loop(l), options(std::move(o)), log(options.name), id_prefix(options.name + "-" + random_tag() + "-") {}
+      : loop(l), options(std::move(o)), log(options.name), id_prefix(options.name + "-" + random_hex(8) + "-") {}
 
   void open() {
     socket.emplace(make_socket(SocketRole::Dealer, options.sockets));
@@ -59,6 +51,7 @@ struct Client::Impl : std::enable_shared_from_this<Client::Impl> {
       socket->connect(options.endpoint);
     } catch (const zmq::error_t& e) {
       broken = make_error(ErrorCode::Unavailable, "cannot connect to '" + options.endpoint + "': " + e.what(), options.name);
+      close_socket(*socket);
       socket.reset();
       return;
     }
@@ -70,7 +63,7 @@ struct Client::Impl : std::enable_shared_from_this<Client::Impl> {
   void close() {
     if (watch) loop.unwatch(watch);
     watch = 0;
-    if (socket) socket->close();
+    if (socket) close_socket(*socket);
     socket.reset();
   }
 
@@ -125,16 +118,9 @@ struct Client::Impl : std::enable_shared_from_this<Client::Impl> {
   }
 
   void on_readable() {
-    for (int i = 0; i < 256 && socket; ++i) {
-      std::vector<zmq::message_t> parts;
-      std::optional<std::size_t> got;
-      try {
-        got = zmq::recv_multipart(*socket, std::back_inserter(parts), zmq::recv_flags::dontwait);
-      } catch (const zmq::error_t& e) {
-        log.error("client.receive_failed", {{"what", e.what()}});
-        return;
-      }
-      if (!got || parts.empty()) return;
+    std::vector<zmq::message_t> parts;
+    for (int i = 0; i < 256 && socket && receive(*socket, parts, log); ++i) {
+      if (parts.empty()) continue;
       const std::string_view text(static_cast<const char*>(parts[0].data()), parts[0].size());
       auto reply = wire::parse_reply(text, total_size(parts));
       if (!reply.ok()) {

@@ -1,9 +1,11 @@
 #include "actionpool/runtime/liveness.hpp"
 
 #include <map>
+#include <stdexcept>
 
 #include "actionpool/proto/wire/common.hpp"
 #include "actionpool/proto/wire/envelope.hpp"
+#include "actionpool/runtime/log.hpp"
 #include "sockets.hpp"
 
 namespace actionpool::runtime {
@@ -13,6 +15,7 @@ namespace wire = proto::wire;
 struct Liveness::Impl : std::enable_shared_from_this<Liveness::Impl> {
   Loop& loop;
   LivenessOptions options;
+  Log log{"liveness"};
   zmq::socket_t sub;
   Loop::WatchId watch = 0;
   hal::EventLoop::TimerId timer = 0;
@@ -56,15 +59,8 @@ struct Liveness::Impl : std::enable_shared_from_this<Liveness::Impl> {
   }
 
   void on_readable() {
-    for (int i = 0; i < 256; ++i) {
-      std::vector<zmq::message_t> parts;
-      std::optional<std::size_t> got;
-      try {
-        got = zmq::recv_multipart(sub, std::back_inserter(parts), zmq::recv_flags::dontwait);
-      } catch (const zmq::error_t&) {
-        return;
-      }
-      if (!got) return;
+    std::vector<zmq::message_t> parts;
+    for (int i = 0; i < 256 && receive(sub, parts, log); ++i) {
       if (parts.size() < 2) continue;
       const std::string_view text(static_cast<const char*>(parts[1].data()), parts[1].size());
       auto ev = wire::parse_event(text, text.size());
@@ -98,11 +94,15 @@ Liveness::Liveness(Loop& loop, LivenessOptions options) : impl_(std::make_shared
 Liveness::~Liveness() {
   impl_->loop.cancel(impl_->timer);
   if (impl_->watch) impl_->loop.unwatch(impl_->watch);
-  impl_->sub.close();
+  close_socket(impl_->sub);
 }
 
 void Liveness::watch(const std::string& events_endpoint, const std::string& node) {
-  impl_->sub.connect(events_endpoint);
+  try {
+    impl_->sub.connect(events_endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::invalid_argument("cannot watch '" + events_endpoint + "': " + e.what());
+  }
   if (!node.empty()) {
     impl_->endpoint_of_expected[node] = events_endpoint;
     PeerStatus& p = impl_->peers[node];

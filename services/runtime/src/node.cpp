@@ -1,7 +1,6 @@
 #include "actionpool/runtime/node.hpp"
 
 #include <deque>
-#include <random>
 #include <unistd.h>
 #include <unordered_map>
 
@@ -14,14 +13,6 @@ using proto::ErrorCode;
 using proto::make_error;
 
 namespace {
-
-std::string new_incarnation() {
-  std::random_device rd;
-  std::uint64_t v = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(::getpid());
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
 
 constexpr int kBatch = 256;  // messages handled per wake-up before timers get their turn
 
@@ -51,7 +42,7 @@ struct Node::Impl : std::enable_shared_from_this<Node::Impl> {
   Loop& loop;
   NodeOptions options;
   Log log;
-  std::string incarnation = new_incarnation();
+  std::string incarnation = random_hex(16);
   double started = Clock::wall_now();
   std::optional<zmq::socket_t> router, pub;
   std::string request_endpoint, event_endpoint;
@@ -80,6 +71,10 @@ struct Node::Impl : std::enable_shared_from_this<Node::Impl> {
   std::deque<std::pair<std::string, double>> cache_order;
 
   Impl(Loop& l, NodeOptions o) : loop(l), options(std::move(o)), log(options.name) {}
+  ~Impl() {
+    if (router) close_socket(*router);
+    if (pub) close_socket(*pub);
+  }
 
   void send_to(const std::string& identity, const std::string& json, const Frames& frames) {
     zmq::multipart_t out;
@@ -214,18 +209,8 @@ struct Node::Impl : std::enable_shared_from_this<Node::Impl> {
   }
 
   void on_readable() {
-    for (int i = 0; i < kBatch; ++i) {
-      std::vector<zmq::message_t> parts;
-      std::optional<std::size_t> got;
-      try {
-        got = zmq::recv_multipart(*router, std::back_inserter(parts), zmq::recv_flags::dontwait);
-      } catch (const zmq::error_t& e) {
-        log.error("request.receive_failed", {{"what", e.what()}});
-        return;
-      }
-      if (!got) return;
-      on_message(parts);
-    }
+    std::vector<zmq::message_t> parts;
+    for (int i = 0; i < kBatch && receive(*router, parts, log); ++i) on_message(parts);
   }
 
   std::uint64_t send_event(const std::string& topic, std::string_view type, std::string_view stream, std::uint64_t seq,
@@ -323,9 +308,9 @@ Node::~Node() {
   if (i.pub) {
     i.beat(true);
     i.pub->set(zmq::sockopt::linger, 200);  // let the stopping heartbeat leave; then close
-    i.pub->close();
+    close_socket(*i.pub);
   }
-  if (i.router) i.router->close();
+  if (i.router) close_socket(*i.router);
   i.log.info("node.stop", {{"requests", i.stats.requests}, {"errors", i.stats.errors},
                            {"duplicates", i.stats.duplicates}, {"events", i.stats.events}});
 }

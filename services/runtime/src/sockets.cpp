@@ -1,10 +1,38 @@
 #include "sockets.hpp"
 
+#include <atomic>
+#include <random>
+#include <unistd.h>
+
+#include "actionpool/runtime/log.hpp"
+
 namespace actionpool::runtime {
 
-zmq::context_t& context() {
-  static zmq::context_t* ctx = new zmq::context_t(1);  // NOLINT: intentionally never destroyed
-  return *ctx;
+namespace {
+
+// Terminating the context at exit flushes what closed sockets still hold within their linger
+// (a node's last heartbeat). With a socket still open it would wait forever: then it is left.
+struct ContextHolder {
+  zmq::context_t* ctx = new zmq::context_t(1);
+  std::atomic<int> open{0};
+  ~ContextHolder() {
+    if (open.load() == 0) delete ctx;
+  }
+};
+
+ContextHolder& holder() {
+  static ContextHolder h;
+  return h;
+}
+
+}  // namespace
+
+zmq::context_t& context() { return *holder().ctx; }
+
+void close_socket(zmq::socket_t& socket) {
+  if (socket.handle() == nullptr) return;
+  socket.close();
+  --holder().open;
 }
 
 void apply_security(zmq::socket_t& socket, SocketRole role, const SocketOptions& options) {
@@ -26,6 +54,7 @@ zmq::socket_t make_socket(SocketRole role, const SocketOptions& options) {
                                 : role == SocketRole::Dealer    ? zmq::socket_type::dealer
                                                                 : zmq::socket_type::sub;
   zmq::socket_t s(context(), type);
+  ++holder().open;
   s.set(zmq::sockopt::linger, 0);  // closing never waits for a dead peer
   s.set(zmq::sockopt::sndhwm, options.send_hwm);
   s.set(zmq::sockopt::rcvhwm, options.recv_hwm);
@@ -46,6 +75,24 @@ proto::Result<std::string> bind_socket(zmq::socket_t& socket, const std::string&
     return proto::make_error(proto::ErrorCode::Unavailable, "cannot bind " + endpoint + ": " + e.what(), "runtime");
   }
   return socket.get(zmq::sockopt::last_endpoint);
+}
+
+bool receive(zmq::socket_t& socket, std::vector<zmq::message_t>& parts, const Log& log) {
+  parts.clear();
+  try {
+    return zmq::recv_multipart(socket, std::back_inserter(parts), zmq::recv_flags::dontwait).has_value();
+  } catch (const zmq::error_t& e) {
+    log.error("socket.receive_failed", {{"what", e.what()}});
+    return false;
+  }
+}
+
+std::string random_hex(int digits) {
+  static thread_local std::mt19937_64 rng{std::random_device{}() ^ (static_cast<std::uint64_t>(::getpid()) << 32)};
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (int i = 0; i < digits; ++i) out.push_back(kHex[rng() & 15]);
+  return out;
 }
 
 std::size_t total_size(const std::vector<zmq::message_t>& parts, std::size_t from) {

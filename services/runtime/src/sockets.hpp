@@ -10,6 +10,7 @@
 
 #include "actionpool/proto/result.hpp"
 #include "actionpool/runtime/frames.hpp"
+#include "actionpool/runtime/log.hpp"
 #include "actionpool/runtime/loop.hpp"
 #include "actionpool/runtime/socket_options.hpp"
 
@@ -27,6 +28,8 @@ struct LoopAccess {
 // One context per process, so inproc:// endpoints connect across every node of the process
 // (the all-in-one mode). Never destroyed: a context's destructor would wait for sockets.
 zmq::context_t& context();
+// Closes a socket made by make_socket (every one must be closed this way; see sockets.cpp).
+void close_socket(zmq::socket_t& socket);
 
 enum class SocketRole { Router, Publisher, Dealer, Subscriber };
 
@@ -38,6 +41,13 @@ void apply_security(zmq::socket_t& socket, SocketRole role, const SocketOptions&
 
 // Binds and returns the bound endpoint (ZMQ_LAST_ENDPOINT), or an `unavailable` error.
 proto::Result<std::string> bind_socket(zmq::socket_t& socket, const std::string& endpoint);
+
+// The next whole message (all its frames) without waiting: false when there is none (or the
+// socket failed, which is logged).
+bool receive(zmq::socket_t& socket, std::vector<zmq::message_t>& parts, const Log& log);
+
+// Random lowercase hex of `digits` characters (incarnations, request id prefixes).
+std::string random_hex(int digits);
 
 std::size_t total_size(const std::vector<zmq::message_t>& parts, std::size_t from = 0);
 Frame to_frame(const zmq::message_t& m);

@@ -1,6 +1,7 @@
 #include "actionpool/runtime/subscription.hpp"
 
 #include <deque>
+#include <stdexcept>
 
 #include "actionpool/proto/wire/common.hpp"
 #include "actionpool/runtime/client.hpp"
@@ -40,7 +41,12 @@ struct Subscription::Impl : std::enable_shared_from_this<Subscription::Impl> {
   void start() {
     sub.set(zmq::sockopt::subscribe, prefix);
     sub.set(zmq::sockopt::subscribe, "hb.");
-    sub.connect(options.events);
+    try {
+      sub.connect(options.events);
+    } catch (const zmq::error_t& e) {
+      close_socket(sub);
+      throw std::invalid_argument("cannot subscribe to '" + options.events + "': " + e.what());
+    }
     watch = detail::LoopAccess::watch_socket(loop, sub, [weak = weak_from_this()] {
       if (auto self = weak.lock()) self->on_readable();
     });
@@ -59,21 +65,13 @@ struct Subscription::Impl : std::enable_shared_from_this<Subscription::Impl> {
   void stop() {
     loop.cancel(retry_timer);
     if (watch) loop.unwatch(watch);
-    sub.close();
+    close_socket(sub);
     snapshots.reset();
   }
 
   void on_readable() {
-    for (int i = 0; i < 1024; ++i) {
-      std::vector<zmq::message_t> parts;
-      std::optional<std::size_t> got;
-      try {
-        got = zmq::recv_multipart(sub, std::back_inserter(parts), zmq::recv_flags::dontwait);
-      } catch (const zmq::error_t& e) {
-        log.error("subscription.receive_failed", {{"what", e.what()}});
-        return;
-      }
-      if (!got) return;
+    std::vector<zmq::message_t> parts;
+    for (int i = 0; i < 1024 && receive(sub, parts, log); ++i) {
       if (parts.size() < 2) continue;
       ReceivedEvent ev;
       ev.topic = parts[0].to_string();

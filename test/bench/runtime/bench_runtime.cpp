@@ -43,6 +43,15 @@ double thread_cpu() {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
+runtime::ClientOptions client_of(const std::string& endpoint, double timeout) {
+  runtime::ClientOptions co;
+  co.name = "bench";
+  co.endpoint = endpoint;
+  co.timeout = timeout;
+  co.retries = 0;
+  return co;
+}
+
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
@@ -70,12 +79,7 @@ int main(int argc, char** argv) {
     so.events = endpoints["events"];
     so.stream = std::string(kv::kStream);  // latest-value mode: count gaps, do not repair them
     runtime::Subscription sub(loop, so, counter);
-    runtime::ClientOptions co;
-    co.name = "bench";
-    co.endpoint = endpoints["requests"];
-    co.timeout = 60;
-    co.retries = 0;
-    runtime::Client client(loop, co);
+    runtime::Client client(loop, client_of(endpoints["requests"], 60));
     // The subscription is in place once the peer's heartbeats arrive on it (no sleep).
     std::optional<actionpool::proto::Result<wire::NodeInfo>> ping;
     client.call(wire::Ping{}, [&](auto r) { ping = std::move(r); });
@@ -116,12 +120,7 @@ int main(int argc, char** argv) {
 
   // ---- rpc: sequential request round trips ----
   {
-    runtime::ClientOptions co;
-    co.name = "bench";
-    co.endpoint = endpoints["requests"];
-    co.timeout = 5;
-    co.retries = 0;
-    runtime::Client client(loop, co);
+    runtime::Client client(loop, client_of(endpoints["requests"], 5));
     std::vector<double> rtt;
     rtt.reserve(static_cast<std::size_t>(requests));
     const kv::Echo echo{std::string(200, 'x')};  // about a pool request's size

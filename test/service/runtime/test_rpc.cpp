@@ -12,6 +12,7 @@
 #include "actionpool/runtime/client.hpp"
 #include "actionpool/runtime/node.hpp"
 #include "child_process.hpp"
+#include "peer.hpp"
 #include "kv_service.hpp"
 
 namespace wire = actionpool::proto::wire;
@@ -19,24 +20,12 @@ namespace runtime = actionpool::runtime;
 namespace kv = actionpool::test::kv;
 using actionpool::proto::ErrorCode;
 using actionpool::test::ChildProcess;
+using actionpool::test::Peer;
 using actionpool::test::KvService;
 using actionpool::test::run_until;
 
 namespace {
 
-// The peer in another process; its endpoints as it bound them.
-struct Peer {
-  std::unique_ptr<ChildProcess> process;
-  std::string requests, events;
-  explicit Peer(std::vector<std::string> args = {}) {
-    process = std::make_unique<ChildProcess>(RUNTIME_TEST_PEER, args);
-    auto line = process->read_line(10);
-    REQUIRE_MESSAGE(line.has_value(), "the peer printed no endpoints");
-    auto j = wire::Json::parse(*line);
-    requests = j["requests"];
-    events = j["events"];
-  }
-};
 
 // A bare DEALER, to send what no well-behaved client would.
 class RawDealer {
@@ -283,9 +272,9 @@ TEST_CASE("binary frames travel beside the JSON, byte for byte") {
 
 TEST_CASE("structured logs: one JSON line per event with the service name and the request id") {
   runtime::Loop loop;
+  std::vector<std::string> lines;  // outlives the node, which logs its stop
   auto node = runtime::Node::create(loop, local_node("pool.base"));
   REQUIRE(node.ok());
-  std::vector<std::string> lines;
   node.value()->log().set_sink([&](std::string_view l) { lines.emplace_back(l); });
   KvService service(*node.value());
   runtime::Client client(loop, {.name = "t", .endpoint = node.value()->request_endpoint(), .timeout = 2, .retries = 0, .sockets = {}});

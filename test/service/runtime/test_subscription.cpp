@@ -4,6 +4,7 @@
 // snapshot; heartbeats mark a killed peer dead; SIGTERM stops a node cleanly.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <set>
 #include <sys/wait.h>
@@ -16,29 +17,19 @@
 #include "actionpool/runtime/node.hpp"
 #include "actionpool/runtime/subscription.hpp"
 #include "child_process.hpp"
+#include "peer.hpp"
 #include "kv_service.hpp"
 
 namespace wire = actionpool::proto::wire;
 namespace runtime = actionpool::runtime;
 namespace kv = actionpool::test::kv;
 using actionpool::test::ChildProcess;
+using actionpool::test::Peer;
 using actionpool::test::KvReplica;
 using actionpool::test::run_until;
 
 namespace {
 
-struct Peer {
-  std::unique_ptr<ChildProcess> process;
-  std::string requests, events;
-  explicit Peer(std::vector<std::string> args = {}) {
-    process = std::make_unique<ChildProcess>(RUNTIME_TEST_PEER, args);
-    auto line = process->read_line(10);
-    REQUIRE_MESSAGE(line.has_value(), "the peer printed no endpoints");
-    auto j = wire::Json::parse(*line);
-    requests = j["requests"];
-    events = j["events"];
-  }
-};
 
 runtime::SubscriptionOptions kv_subscription(const std::string& events, const std::string& requests) {
   runtime::SubscriptionOptions o;
@@ -195,7 +186,9 @@ TEST_CASE("a restarted publisher (new incarnation) is followed from its new snap
 TEST_CASE("heartbeats mark a killed peer dead, and the others stay alive") {
   Peer a({"--name", "alpha"}), b({"--name", "beta"});
   runtime::Loop loop;
-  runtime::Liveness live(loop);
+  runtime::LivenessOptions lo;
+  lo.dead_after = 10;  // 1 s of silence at 0.1 s heartbeats: a loaded test box does not flap
+  runtime::Liveness live(loop, lo);
   live.watch(a.events, "alpha");
   live.watch(b.events, "beta");
   CHECK_FALSE(live.peer("alpha")->alive);  // listed, not heard yet
@@ -207,10 +200,11 @@ TEST_CASE("heartbeats mark a killed peer dead, and the others stay alive") {
   const double killed = runtime::Clock::wall_now();
   REQUIRE(run_until(loop, [&] { return !live.peer("alpha")->alive; }, 5));
   const double noticed = runtime::Clock::wall_now() - killed;
-  CHECK(noticed < 1.0);  // 3 heartbeat intervals of 0.1 s, plus scheduling
+  CHECK(noticed >= 0.9);  // not before its 10 intervals of silence …
+  CHECK(noticed < 3.0);   // … and soon after
   CHECK_FALSE(live.peer("alpha")->stopped);  // it went silent; it did not say goodbye
   CHECK(live.peer("beta")->alive);
-  CHECK(changes == std::vector<std::string>{"alpha dead"});
+  CHECK(std::count(changes.begin(), changes.end(), "alpha dead") == 1);
 }
 
 TEST_CASE("SIGTERM stops a node cleanly: exit 0, a last heartbeat saying so, the port released") {

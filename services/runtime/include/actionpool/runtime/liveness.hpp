@@ -44,7 +44,7 @@ class Liveness {
   Liveness& operator=(const Liveness&) = delete;
 
   // Listen to the heartbeats on a node's PUB endpoint. `node`, if given, is listed (as never
-  // heard) before its first heartbeat arrives.
+  // heard) before its first heartbeat arrives. A malformed endpoint: std::invalid_argument.
   void watch(const std::string& events_endpoint, const std::string& node = {});
   std::vector<PeerStatus> peers() const;
   std::optional<PeerStatus> peer(std::string_view node) const;

@@ -62,6 +62,7 @@ struct SubscriptionStats {
 
 class Subscription {
  public:
+  // A malformed endpoint is a configuration error: std::invalid_argument naming it.
   Subscription(Loop& loop, SubscriptionOptions options, Replica& replica);
   ~Subscription();
   Subscription(const Subscription&) = delete;
