@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "actionpool/proto/wire/common.hpp"
 
@@ -275,24 +276,48 @@ std::string encode(const Event& event) {
   return encode_event(event.type, event.from, event.stream, event.seq, event.incarnation, event.time, event.body);
 }
 
+namespace {
+
+// A JSON string literal of s (names: almost never anything to escape).
+void append_string(std::string& out, std::string_view s) {
+  out += '"';
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;  // UTF-8 passes through; the receiving parser checks it
+    }
+  }
+  out += '"';
+}
+
+}  // namespace
+
 // Written directly, not through a JSON object of the envelope: this is the event bus' hot path.
 std::string encode_event(std::string_view type, std::string_view from, std::string_view stream, std::uint64_t seq,
                          std::string_view incarnation, double time, const Json& body) {
-  auto str = [](std::string_view s) { return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace); };
   std::string out;
-  out.reserve(160);
+  out.reserve(192);
   out += R"({"v":1,"type":)";
-  out += str(type);
+  append_string(out, type);
   out += R"(,"from":)";
-  out += str(from);
+  append_string(out, from);
   out += R"(,"stream":)";
-  out += str(stream);
+  append_string(out, stream);
   out += R"(,"seq":)";
-  out += std::to_string(seq);
+  char num[32];
+  auto end = std::to_chars(num, num + sizeof num, seq).ptr;
+  out.append(num, end);
   out += R"(,"incarnation":)";
-  out += str(incarnation);
+  append_string(out, incarnation);
   out += R"(,"time":)";
-  out += Json(time).dump();
+  end = std::to_chars(num, num + sizeof num, std::isfinite(time) ? time : 0.0).ptr;  // shortest round trip
+  out.append(num, end);
   out += R"(,"body":)";
   out += body.dump(-1, ' ', false, Json::error_handler_t::replace);
   out += '}';

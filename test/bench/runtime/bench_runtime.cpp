@@ -1,11 +1,14 @@
 // The runtime's event bus and request round trip, each against a node in another process
 // (runtime_test_peer) over loopback TCP. Prints
-//   bus events_per_s=<x> events=<n> lost=<k> publish_per_s=<y> subscriber_cpu_us_per_event=<c>
+//   bus events_per_s=<x> events=<n> lost=<k> publish_per_s=<y> subscriber_cpu_us_per_event=<c> publisher_cpu_us_per_event=<p>
+// (events_per_s is wall time on a shared box; the CPU costs per event say what one core sustains)
 //   rpc p50_us=<x> p99_us=<y> n=<n>
 // Usage: bench_runtime [events] [requests]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <unistd.h>
 #include <ctime>
 #include <vector>
 
@@ -41,6 +44,22 @@ double thread_cpu() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+// CPU seconds (user + system) a process has used, from /proc/<pid>/stat.
+double process_cpu(pid_t pid) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (!f) return 0;
+  char buf[2048];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = 0;
+  const char* p = std::strrchr(buf, ')');  // the command may contain spaces
+  if (!p) return 0;
+  unsigned long utime = 0, stime = 0;
+  // fields after ")": state ppid pgrp session tty tpgid flags minflt cminflt majflt cmajflt utime stime
+  std::sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &utime, &stime);
+  return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 runtime::ClientOptions client_of(const std::string& endpoint, double timeout) {
@@ -90,6 +109,7 @@ int main(int argc, char** argv) {
 
     const double t0 = runtime::Clock::wall_now();
     const double cpu0 = thread_cpu();
+    const double peer_cpu0 = process_cpu(peer.pid());
     std::optional<actionpool::proto::Result<kv::Burst::Reply>> done;
     double published_at = 0;
     client.call(kv::Burst{events}, [&](auto r) {
@@ -111,11 +131,14 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double cpu = thread_cpu() - cpu0;
+    const double peer_cpu = process_cpu(peer.pid()) - peer_cpu0;
     const double span = counter.last > counter.first ? counter.last - counter.first : 1e-9;
-    std::printf("bus events_per_s=%.0f events=%llu lost=%llu publish_per_s=%.0f subscriber_cpu_us_per_event=%.2f\n",
+    std::printf("bus events_per_s=%.0f events=%llu lost=%llu publish_per_s=%.0f subscriber_cpu_us_per_event=%.2f "
+                "publisher_cpu_us_per_event=%.2f\n",
                 static_cast<double>(counter.count) / span, static_cast<unsigned long long>(counter.count),
                 static_cast<unsigned long long>(static_cast<std::uint64_t>(events) - counter.count),
-                static_cast<double>(events) / (published_at - t0), cpu * 1e6 / static_cast<double>(std::max<std::uint64_t>(counter.count, 1)));
+                static_cast<double>(events) / (published_at - t0), cpu * 1e6 / static_cast<double>(std::max<std::uint64_t>(counter.count, 1)),
+                peer_cpu * 1e6 / static_cast<double>(events));
   }
 
   // ---- rpc: sequential request round trips ----

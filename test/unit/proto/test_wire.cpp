@@ -426,3 +426,14 @@ TEST_CASE("proto/WIRE.md lists every message type") {
     CHECK_MESSAGE(doc.find("`" + t.name + "`") != std::string::npos, t.name << " is not in proto/WIRE.md");
   }
 }
+
+TEST_CASE("event names with characters JSON must escape survive the direct encoder") {
+  wire::Event ev{"t", "odd \"node\"\\\n\x01", "s", 3, "i", 0.1 + 0.2, Json{{"k", "v"}}};
+  const std::string text = wire::encode(ev);
+  Json parsed;
+  CHECK_NOTHROW(parsed = Json::parse(text));
+  auto back = wire::parse_event(text, text.size());
+  REQUIRE(back.ok());
+  CHECK(back->from == ev.from);
+  CHECK(back->time == ev.time);  // the shortest round-trip form of the double
+}
