@@ -1,0 +1,10 @@
+# The service runtime over real ZeroMQ sockets, with the peer (runtime_test_peer, test/CMakeLists.txt)
+# in another process where it matters.
+find_package(cppzmq REQUIRED)
+actionpool_test_folder(runtime LIBS actionpool::runtime cppzmq OUT _runtime_tests)
+foreach(_t ${_runtime_tests})
+  target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/test/support/runtime)
+  target_compile_definitions(${_t} PRIVATE RUNTIME_TEST_PEER="$<TARGET_FILE:runtime_test_peer>")
+  add_dependencies(${_t} runtime_test_peer)
+  set_tests_properties(${_t} PROPERTIES TIMEOUT 120 LABELS service)
+endforeach()
