@@ -102,10 +102,14 @@ Loaded<RobotConfig> parse_robot_config(std::string_view xml, const std::string& 
       if (r.endpoint.empty()) d.error(label, ln, "<Resource> '" + r.name + "' needs an endpoint");
       c.resources.push_back(r);
     } else if (tag == "Service") {
-      known(n, {"name", "endpoint"});
+      known(n, {"name", "endpoint", "events"});
       const std::string s = n.attribute("name").value();
       if (s.empty() || !n.attribute("endpoint")) d.error(label, ln, "<Service> needs name and endpoint");
-      else c.services[s] = n.attribute("endpoint").value();
+      else if (c.services.count(s)) d.error(label, ln, "service '" + s + "' is defined twice");
+      else {
+        c.services[s] = n.attribute("endpoint").value();
+        if (n.attribute("events")) c.service_events[s] = n.attribute("events").value();
+      }
     } else if (tag == "Driver") {
       known(n, {"name"});
       if (have_driver) d.error(label, ln, "only one <Driver> is allowed");

@@ -5,10 +5,10 @@
   <Library actions="../actions" els="../els" tasks="../tasks" worktasks="../worktasks"/>
   <Resource name="base" aliases="PS" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
   <Resource name="ptu" parent="base" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
-  <Service name="worldmodel" endpoint="tcp://127.0.0.1:0"/>
-  <Service name="listener" endpoint="tcp://127.0.0.1:0"/>
-  <Service name="perception" endpoint="tcp://127.0.0.1:0"/>
-  <Service name="hal" endpoint="tcp://127.0.0.1:0"/>
+  <Service name="worldmodel" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
+  <Service name="listener" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
+  <Service name="perception" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
+  <Service name="hal" endpoint="tcp://127.0.0.1:0" events="tcp://127.0.0.1:0"/>
   <Service name="gateway" endpoint="http://127.0.0.1:0"/>
   <Driver name="sim">
     <Param name="world" value="../worlds/mary_lab.xml"/>

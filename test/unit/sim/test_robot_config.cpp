@@ -31,6 +31,12 @@ TEST_CASE("the shipped robot configs load and build their robots") {
     CHECK(cfg.value->resource("ptu")->parent == "base");
     CHECK(cfg.value->driver.name == "sim");
     CHECK_FALSE(cfg.value->library.action_dirs.empty());
+    for (const char* svc : {"worldmodel", "listener", "perception", "hal"}) {
+      CAPTURE(svc);
+      CHECK(cfg.value->services.count(svc) == 1);
+      CHECK(cfg.value->service_events.count(svc) == 1);  // every node has a PUB for its events
+    }
+    CHECK(cfg.value->service_events.count("gateway") == 0);
     hal::VirtualLoop loop;
     auto made = registry.create(*cfg.value, loop);
     REQUIRE(made.ok());
@@ -92,6 +98,14 @@ TEST_CASE("bad driver parameters name the parameter") {
   REQUIRE(s.ok());
   CHECK(s.value().params.sim.start.y == 6.5);
   CHECK(s.value().params.aliases.at("B") == "base");
+}
+
+TEST_CASE("a service defined twice is an error that names the line") {
+  auto cfg = proto::parse_robot_config("<Robot name=\"r\">\n<Service name=\"hal\" endpoint=\"a\"/>\n"
+                                       "<Service name=\"hal\" endpoint=\"b\" events=\"c\"/>\n</Robot>\n", "r.xml");
+  CHECK_FALSE(cfg);
+  CHECK(cfg.diagnostics.str().find("r.xml:3") != std::string::npos);
+  CHECK(cfg.diagnostics.str().find("defined twice") != std::string::npos);
 }
 
 TEST_CASE("robot config errors name file:line") {

@@ -35,7 +35,8 @@ struct RobotConfig {
   std::filesystem::path file;       // where it was loaded from
   std::filesystem::path folder;     // relative paths are relative to it
   std::vector<ResourceConfig> resources;
-  std::map<std::string, std::string> services;  // "worldmodel" -> endpoint, ...
+  std::map<std::string, std::string> services;        // "worldmodel" -> its request socket (ROUTER)
+  std::map<std::string, std::string> service_events;  // "worldmodel" -> its event socket (PUB), if any
   DriverConfig driver;
   Library library;
 
