@@ -36,7 +36,7 @@ void close_socket(zmq::socket_t& socket) {
 }
 
 void apply_security(zmq::socket_t& socket, SocketRole role, const SocketOptions& options) {
-  if (!options.curve) return;
+  if (!options.curve || role == SocketRole::ZapHandler) return;
   const CurveKeys& k = *options.curve;
   if (role == SocketRole::Router || role == SocketRole::Publisher) {
     socket.set(zmq::sockopt::curve_server, 1);
@@ -52,6 +52,7 @@ zmq::socket_t make_socket(SocketRole role, const SocketOptions& options) {
   const zmq::socket_type type = role == SocketRole::Router      ? zmq::socket_type::router
                                 : role == SocketRole::Publisher ? zmq::socket_type::pub
                                 : role == SocketRole::Dealer    ? zmq::socket_type::dealer
+                                : role == SocketRole::ZapHandler ? zmq::socket_type::rep
                                                                 : zmq::socket_type::sub;
   zmq::socket_t s(context(), type);
   ++holder().open;

@@ -31,12 +31,12 @@ zmq::context_t& context();
 // Closes a socket made by make_socket (every one must be closed this way; see sockets.cpp).
 void close_socket(zmq::socket_t& socket);
 
-enum class SocketRole { Router, Publisher, Dealer, Subscriber };
+enum class SocketRole { Router, Publisher, Dealer, Subscriber, ZapHandler };
 
 // A socket of that role with every option set (linger 0, HWMs, frame cap, reconnect intervals,
 // security). The one place sockets are configured.
 zmq::socket_t make_socket(SocketRole role, const SocketOptions& options);
-// Where CURVE keys (and, with issue 9, the ZAP handler) are applied.
+// Where CURVE keys are applied (the ZAP handler that checks client keys: curve_auth.hpp).
 void apply_security(zmq::socket_t& socket, SocketRole role, const SocketOptions& options);
 
 // Binds and returns the bound endpoint (ZMQ_LAST_ENDPOINT), or an `unavailable` error.

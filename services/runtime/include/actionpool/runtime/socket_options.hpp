@@ -9,9 +9,9 @@
 namespace actionpool::runtime {
 
 // CURVE keys, Z85-encoded (zmq_curve_keypair). A server socket (ROUTER, PUB) uses its own pair;
-// a client socket (DEALER, SUB) its own pair and the server's public key. Admitting only the
-// robot's listed client keys (a ZAP handler) comes with issue 9; until then a CURVE server
-// accepts any client that knows its public key.
+// a client socket (DEALER, SUB) its own pair and the server's public key. A CURVE server accepts
+// any client that knows its public key unless the process runs a CurveAuthenticator
+// (curve_auth.hpp), which admits only the robot's listed client keys.
 struct CurveKeys {
   std::string public_key;
   std::string secret_key;
