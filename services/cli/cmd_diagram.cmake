@@ -1,0 +1,1 @@
+target_link_libraries(actionpool PRIVATE actionpool::diagram)
