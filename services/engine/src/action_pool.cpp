@@ -1,4 +1,4 @@
-#include "actionpool/engine/action_pool.hpp"
+#include "pool_impl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "actionpool/proto/xml.hpp"
 
-namespace actionpool::engine {
+namespace actionpool::engine::detail {
 
 namespace {
 
@@ -38,81 +38,9 @@ proto::Value param_value(const proto::Parameter& p) {
 
 }  // namespace
 
-// ---- internal state -------------------------------------------------------------------------
-
-struct RemoteOrigin {
-  std::string pool;
-  Id action = 0;
-  proto::RemoteKind kind = proto::RemoteKind::Monitored;
-};
-
-struct ActionPool::TaskState {
-  Id id = 0;
-  std::shared_ptr<proto::Task> def;
-  TaskStart start;
-  double base_priority = 0;
-  bool focused = false;
-  TaskStatus status = TaskStatus::Active;  // Active / Idle / Completed / Failed / Removed
-  bool paused = false;
-  std::optional<proto::Error> error;
-  bool placeholder = false;
-  std::vector<std::vector<std::size_t>> sets;  // entry indices of each set of the tPlan
-  std::size_t next_set = 0;
-  int set_gen = 0;       // generation of the current set (grows with replays)
-  int set_pending = 0;   // Actions of the current set still in the pool
-  int live = 0;          // all Actions of the Task in the pool
-  int cycles = 0;
-  bool added_this_cycle = false;
-  std::vector<int> els;  // EL_IDs of its running ELs
-  std::optional<RemoteOrigin> origin;  // a remote Action received from another pool
-
-  double priority(double focus_bonus) const { return base_priority + (focused ? focus_bonus : 0.0); }
-  bool finished() const {
-    return status == TaskStatus::Completed || status == TaskStatus::Failed || status == TaskStatus::Removed;
-  }
-};
-
-struct ActionPool::PoolAction {
-  Id id = 0;
-  TaskState* task = nullptr;
-  std::shared_ptr<const proto::Action> def;
-  proto::ValueMap params;
-  hal::Target target;
-  ActionStatus status = ActionStatus::Waiting;
-  std::optional<double> own_priority;
-  double added_at = 0;
-  int set_gen = -1;  // -1: not part of a tPlan set (EL-added, placeholder)
-  int order = 0;
-  DefStats* stats = nullptr;
-  int failures = 0;
-  proto::RemoteKind remote = proto::RemoteKind::None;
-  std::string remote_pool;
-  Id remote_id = 0;
-};
-
-struct ActionPool::Execution {
-  Id action = 0;
-  Stage stage = Stage::Reserving;
-  std::uint64_t gen = 0;
-  std::unique_ptr<hal::Reservation> reservation;
-  std::unique_ptr<PlanRun> run;
-  double started_at = 0;
-  double stage_started_at = 0;
-  double expected_tr = 0, expected_vr = 0;
-  double t_p = 0, v_p = 0;
-  double paused_total = 0;        // time spent paused, whole execution
-  double stage_paused_total = 0;  // time spent paused in the current stage
-  double paused_at = -1;
-  bool plan_deferred = false;     // ELstart ended while the pool was paused
-  std::vector<ElCommand> applied_start;
-  bool abort_requested = false;   // stage must finish first (ELstart, sending)
-  bool remove_after = false;
-  std::string abort_reason;
-};
-
 // ---- construction ---------------------------------------------------------------------------
 
-ActionPool::ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
+PoolImpl::PoolImpl(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
                        StatsStore& stats, ElPort* els, RemotePort* remote)
     : config_(std::move(config)),
       loop_(loop),
@@ -130,7 +58,7 @@ ActionPool::ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& r
   }
 }
 
-ActionPool::~ActionPool() {
+PoolImpl::~PoolImpl() {
   *alive_ = false;
   if (selection_scheduled_) loop_.cancel(selection_timer_);
   if (exec_) {
@@ -139,23 +67,23 @@ ActionPool::~ActionPool() {
   }
 }
 
-void ActionPool::add_observer(PoolObserver* observer) {
+void PoolImpl::add_observer(PoolObserver* observer) {
   if (observer) observers_.push_back(observer);
 }
-void ActionPool::remove_observer(PoolObserver* observer) {
+void PoolImpl::remove_observer(PoolObserver* observer) {
   observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
 }
 
-bool ActionPool::is_me(const std::string& pool) const {
+bool PoolImpl::is_me(const std::string& pool) const {
   return pool == config_.name || std::find(config_.aliases.begin(), config_.aliases.end(), pool) != config_.aliases.end();
 }
 
-std::string ActionPool::definition_key(const proto::Action& action) {
+std::string PoolImpl::definition_key(const proto::Action& action) {
   if (!action.source_file.empty()) return std::filesystem::path(action.source_file).filename().string();
   return action.name;
 }
 
-ActionPool::DefStats& ActionPool::def_stats(const proto::Action& def) {
+PoolImpl::DefStats& PoolImpl::def_stats(const proto::Action& def) {
   const std::string key = definition_key(def);
   auto it = def_stats_.find(key);
   if (it != def_stats_.end()) return *it->second;
@@ -170,30 +98,30 @@ ActionPool::DefStats& ActionPool::def_stats(const proto::Action& def) {
   return *def_stats_.emplace(key, std::move(s)).first->second;
 }
 
-ActionPool::PoolAction* ActionPool::find(Id action) {
+PoolImpl::PoolAction* PoolImpl::find(Id action) {
   auto it = index_.find(action);
   return it == index_.end() ? nullptr : actions_[it->second].get();
 }
-const ActionPool::PoolAction* ActionPool::find(Id action) const {
+const PoolImpl::PoolAction* PoolImpl::find(Id action) const {
   auto it = index_.find(action);
   return it == index_.end() ? nullptr : actions_[it->second].get();
 }
-ActionPool::TaskState* ActionPool::find_task(Id task) {
+PoolImpl::TaskState* PoolImpl::find_task(Id task) {
   auto it = tasks_.find(task);
   return it == tasks_.end() ? nullptr : it->second.get();
 }
 
-void ActionPool::set_status(PoolAction& a, ActionStatus status) {
+void PoolImpl::set_status(PoolAction& a, ActionStatus status) {
   a.status = status;
   hot_[index_.at(a.id)].status = status;
 }
 
-double ActionPool::effective_priority(const Hot& h, double now) const {
+double PoolImpl::effective_priority(const Hot& h, double now) const {
   const double base = h.own_priority ? *h.own_priority : h.task->priority(config_.focus_bonus);
   return base + config_.aging_rate * std::max(0.0, now - h.added_at);
 }
 
-double ActionPool::effective_priority(const PoolAction& a, double now) const {
+double PoolImpl::effective_priority(const PoolAction& a, double now) const {
   const double base = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
   // Aging counts from when the Action entered the pool, also while it runs and across
   // interruptions: the running Action then never falls behind younger ones by aging alone, so
@@ -201,9 +129,9 @@ double ActionPool::effective_priority(const PoolAction& a, double now) const {
   return base + config_.aging_rate * std::max(0.0, now - a.added_at);
 }
 
-double ActionPool::t_ave() const { return std::max(reservation_stat_.mean, config_.t_ave_min); }
+double PoolImpl::t_ave() const { return std::max(reservation_stat_.mean, config_.t_ave_min); }
 
-std::optional<RunningStat> ActionPool::plan_stats(const std::string& key) const {
+std::optional<RunningStat> PoolImpl::plan_stats(const std::string& key) const {
   auto it = def_stats_.find(key);
   if (it != def_stats_.end()) return it->second->plan;
   return stats_.plan_time(key);
@@ -211,7 +139,7 @@ std::optional<RunningStat> ActionPool::plan_stats(const std::string& key) const 
 
 // ---- events and errors ----------------------------------------------------------------------
 
-void ActionPool::emit(EventKind kind, Id task, Id action, std::string name, std::string detail,
+void PoolImpl::emit(EventKind kind, Id task, Id action, std::string name, std::string detail,
                       std::optional<proto::Error> error) {
   if (observers_.empty()) return;
   PoolEvent e;
@@ -226,7 +154,7 @@ void ActionPool::emit(EventKind kind, Id task, Id action, std::string name, std:
   for (auto* o : observers_) o->on_event(e);
 }
 
-void ActionPool::record_error(Id task, Id action, proto::Error error) {
+void PoolImpl::record_error(Id task, Id action, proto::Error error) {
   errors_.push_back({loop_.now(), task, action, error});
   std::string name;
   if (auto* a = find(action)) name = a->def->name;
@@ -235,7 +163,7 @@ void ActionPool::record_error(Id task, Id action, proto::Error error) {
 
 // ---- Tasks and the tPlan (SPEC §1.3) ----------------------------------------------------------
 
-Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) {
+Result<Id> PoolImpl::add_task(proto::Task task, const TaskStart& start) {
   // Refuse a Task whose entries are not resolved, before changing anything.
   for (const auto& e : task.entries) {
     if (!e.filename.empty() && !e.action) {
@@ -247,7 +175,7 @@ Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) {
   return create_task(std::make_shared<proto::Task>(std::move(task)), start, false);
 }
 
-Result<Id> ActionPool::add_task_file(const std::string& name, const TaskStart& start) {
+Result<Id> PoolImpl::add_task_file(const std::string& name, const TaskStart& start) {
   if (!config_.library) return make_error(ErrorCode::Conflict, "pool '" + config_.name + "' has no task library configured", "pool " + config_.name);
   std::string file = name;
   if (file.size() < 4 || file.substr(file.size() - 4) != ".xml") file += ".xml";
@@ -261,7 +189,7 @@ Result<Id> ActionPool::add_task_file(const std::string& name, const TaskStart& s
   return add_task(std::move(*loaded.value), start);
 }
 
-Result<Id> ActionPool::create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder) {
+Result<Id> PoolImpl::create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder) {
   auto t = std::make_unique<TaskState>();
   t->id = next_task_id_++;
   def->id = t->id;
@@ -289,7 +217,7 @@ Result<Id> ActionPool::create_task(std::shared_ptr<proto::Task> def, const TaskS
   return ref.id;
 }
 
-Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
+Result<Id> PoolImpl::insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
                                      const proto::TaskEntry* entry, int set_gen, std::optional<double> priority) {
   auto a = std::make_unique<PoolAction>();
   a->id = next_action_id_++;
@@ -350,7 +278,7 @@ Result<Id> ActionPool::insert_action(TaskState& task, std::shared_ptr<const prot
   return id;
 }
 
-void ActionPool::add_next_sets(TaskState& task) {
+void PoolImpl::add_next_sets(TaskState& task) {
   while (!task.finished() && task.set_pending == 0) {
     if (task.next_set < task.sets.size()) {
       const auto& set = task.sets[task.next_set++];
@@ -386,7 +314,7 @@ void ActionPool::add_next_sets(TaskState& task) {
   }
 }
 
-void ActionPool::after_action_gone(TaskState& task) {
+void PoolImpl::after_action_gone(TaskState& task) {
   if (task.finished()) return;
   if (task.placeholder && task.live == 0) {
     finish_task(task, TaskStatus::Completed);
@@ -395,7 +323,7 @@ void ActionPool::after_action_gone(TaskState& task) {
   if (!task.placeholder) add_next_sets(task);
 }
 
-void ActionPool::finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error) {
+void PoolImpl::finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error) {
   if (task.finished()) return;
   task.status = status;
   if (error) task.error = error;
@@ -423,7 +351,7 @@ void ActionPool::finish_task(TaskState& task, TaskStatus status, std::optional<p
   schedule_selection();
 }
 
-void ActionPool::erase_action(Id id, EventKind why, const std::string& detail) {
+void PoolImpl::erase_action(Id id, EventKind why, const std::string& detail) {
   auto it = index_.find(id);
   if (it == index_.end()) return;
   const std::size_t pos = it->second;
@@ -455,7 +383,7 @@ void ActionPool::erase_action(Id id, EventKind why, const std::string& detail) {
 
 // ---- control (SPEC §1.6) ----------------------------------------------------------------------
 
-Result<Id> ActionPool::add_action(proto::Action action, std::optional<double> priority, proto::ValueMap parameters) {
+Result<Id> PoolImpl::add_action(proto::Action action, std::optional<double> priority, proto::ValueMap parameters) {
   auto def = std::make_shared<proto::Task>();
   def->name = action.name;
   def->priority = priority.value_or(action.priority.value_or(0.0));
@@ -468,14 +396,14 @@ Result<Id> ActionPool::add_action(proto::Action action, std::optional<double> pr
   return r;
 }
 
-Result<Id> ActionPool::add_action_to_task(Id task_id, proto::Action action, std::optional<double> priority) {
+Result<Id> PoolImpl::add_action_to_task(Id task_id, proto::Action action, std::optional<double> priority) {
   TaskState* task = find_task(task_id);
   if (!task || task->finished()) return no_such("Task", task_id, config_.name);
   if (task->status == TaskStatus::Idle) task->status = TaskStatus::Active;
   return insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, priority);
 }
 
-Result<Id> ActionPool::add_placeholder(Id task_id, std::string name) {
+Result<Id> PoolImpl::add_placeholder(Id task_id, std::string name) {
   TaskState* task = find_task(task_id);
   if (!task || task->finished()) return no_such("Task", task_id, config_.name);
   proto::Action a;
@@ -483,14 +411,14 @@ Result<Id> ActionPool::add_placeholder(Id task_id, std::string name) {
   return insert_action(*task, std::make_shared<const proto::Action>(std::move(a)), nullptr, -1, std::nullopt);
 }
 
-Status ActionPool::remove_task(Id id) {
+Status PoolImpl::remove_task(Id id) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return no_such("Task", id, config_.name);
   finish_task(*task, TaskStatus::Removed);
   return {};
 }
 
-Status ActionPool::remove_action(Id id) {
+Status PoolImpl::remove_action(Id id) {
   PoolAction* a = find(id);
   if (!a) return no_such("Action", id, config_.name);
   if (exec_ && exec_->action == id) {
@@ -502,7 +430,7 @@ Status ActionPool::remove_action(Id id) {
   return {};
 }
 
-Status ActionPool::restart_action(Id id) {
+Status PoolImpl::restart_action(Id id) {
   PoolAction* a = find(id);
   if (!a) return no_such("Action", id, config_.name);
   if (exec_ && exec_->action == id) interrupt_running("restarted", false);
@@ -510,7 +438,7 @@ Status ActionPool::restart_action(Id id) {
   return {};
 }
 
-Status ActionPool::pause_task(Id id) {
+Status PoolImpl::pause_task(Id id) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return no_such("Task", id, config_.name);
   if (task->paused) return {};
@@ -523,7 +451,7 @@ Status ActionPool::pause_task(Id id) {
   return {};
 }
 
-Status ActionPool::resume_task(Id id) {
+Status PoolImpl::resume_task(Id id) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return no_such("Task", id, config_.name);
   if (!task->paused) return {};
@@ -534,7 +462,7 @@ Status ActionPool::resume_task(Id id) {
   return {};
 }
 
-Status ActionPool::set_priority(Id id, double priority) {
+Status PoolImpl::set_priority(Id id, double priority) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return no_such("Task", id, config_.name);
   task->base_priority = priority;
@@ -543,7 +471,7 @@ Status ActionPool::set_priority(Id id, double priority) {
   return {};
 }
 
-void ActionPool::pause() {
+void PoolImpl::pause() {
   if (paused_) return;
   paused_ = true;
   if (exec_) {
@@ -554,7 +482,7 @@ void ActionPool::pause() {
   emit(EventKind::PoolPaused, 0, 0, config_.name);
 }
 
-void ActionPool::resume() {
+void PoolImpl::resume() {
   if (!paused_) return;
   paused_ = false;
   emit(EventKind::PoolResumed, 0, 0, config_.name);
@@ -575,7 +503,7 @@ void ActionPool::resume() {
   schedule_selection();
 }
 
-void ActionPool::set_policy(SelectionPolicy policy) {
+void PoolImpl::set_policy(SelectionPolicy policy) {
   config_.policy = policy;
   emit(EventKind::PolicyChanged, 0, 0, config_.name, std::string(to_string(policy)));
   schedule_selection();
@@ -583,7 +511,7 @@ void ActionPool::set_policy(SelectionPolicy policy) {
 
 // ---- selection (thesis eq. 5.1, SPEC §1.2) ----------------------------------------------------
 
-void ActionPool::schedule_selection() {
+void PoolImpl::schedule_selection() {
   if (selection_scheduled_) return;
   selection_scheduled_ = true;
   std::weak_ptr<bool> alive = alive_;
@@ -594,7 +522,7 @@ void ActionPool::schedule_selection() {
   });
 }
 
-void ActionPool::select_now() {
+void PoolImpl::select_now() {
   if (selection_scheduled_) {
     loop_.cancel(selection_timer_);
     selection_scheduled_ = false;
@@ -602,7 +530,7 @@ void ActionPool::select_now() {
   select();
 }
 
-void ActionPool::select() {
+void PoolImpl::select() {
   if (paused_) return;  // resume() selects again
   // Stages that must finish first; the pool selects again when they do.
   if (exec_ && (exec_->stage == Stage::ElFinal || exec_->stage == Stage::Sending || exec_->abort_requested ||
@@ -735,7 +663,7 @@ void ActionPool::select() {
 
 // ---- execution ------------------------------------------------------------------------------
 
-void ActionPool::start(PoolAction& a) {
+void PoolImpl::start(PoolAction& a) {
   const double now = loop_.now();
   exec_ = std::make_unique<Execution>();
   exec_->action = a.id;
@@ -794,14 +722,14 @@ void ActionPool::start(PoolAction& a) {
 }
 
 // Each stage's time (a reservation's, an aPlan's) is measured from its start, less paused time.
-void ActionPool::enter_stage(PoolAction& a, Stage stage, ActionStatus status) {
+void PoolImpl::enter_stage(PoolAction& a, Stage stage, ActionStatus status) {
   exec_->stage = stage;
   exec_->stage_started_at = loop_.now();
   exec_->stage_paused_total = 0;
   set_status(a, status);
 }
 
-void ActionPool::begin_el_start() {
+void PoolImpl::begin_el_start() {
   PoolAction* a = find(exec_->action);
   enter_stage(*a, Stage::ElStart, ActionStatus::ElStart);
   const std::uint64_t gen = exec_->gen;
@@ -823,7 +751,7 @@ void ActionPool::begin_el_start() {
   });
 }
 
-void ActionPool::begin_plan() {
+void PoolImpl::begin_plan() {
   PoolAction* a = find(exec_->action);
   enter_stage(*a, Stage::Plan, ActionStatus::Running);
   emit(EventKind::Started, a->task->id, a->id, a->def->name);
@@ -849,7 +777,7 @@ void ActionPool::begin_plan() {
   if (exec_ && exec_->gen == gen) exec_->run = std::move(run);
 }
 
-void ActionPool::plan_done(PlanResult result) {
+void PoolImpl::plan_done(PlanResult result) {
   PoolAction* a = find(exec_->action);
   exec_->run.reset();
   if (result.error) {
@@ -864,7 +792,7 @@ void ActionPool::plan_done(PlanResult result) {
   begin_el_final();
 }
 
-void ActionPool::begin_el_final() {
+void PoolImpl::begin_el_final() {
   PoolAction* a = find(exec_->action);
   enter_stage(*a, Stage::ElFinal, ActionStatus::ElFinal);
   const std::uint64_t gen = exec_->gen;
@@ -875,14 +803,14 @@ void ActionPool::begin_el_final() {
   });
 }
 
-void ActionPool::complete_running() {
+void PoolImpl::complete_running() {
   const Id id = exec_->action;
   exec_.reset();
   ++exec_gen_;
   finish_completed(id);
 }
 
-void ActionPool::finish_completed(Id id) {
+void PoolImpl::finish_completed(Id id) {
   PoolAction* a = find(id);
   if (!a) return;
   set_status(*a, ActionStatus::Waiting);  // no longer running; erased below
@@ -903,7 +831,7 @@ void ActionPool::finish_completed(Id id) {
   schedule_selection();
 }
 
-bool ActionPool::interrupt_running(const std::string& why, bool remove_after) {
+bool PoolImpl::interrupt_running(const std::string& why, bool remove_after) {
   if (!exec_) return true;
   const Id id = exec_->action;
   switch (exec_->stage) {
@@ -937,7 +865,7 @@ bool ActionPool::interrupt_running(const std::string& why, bool remove_after) {
   return true;
 }
 
-void ActionPool::undo_running(const std::string& why) {
+void PoolImpl::undo_running(const std::string& why) {
   const Id id = exec_->action;
   std::vector<ElCommand> applied = std::move(exec_->applied_start);
   if (exec_->reservation) exec_->reservation->cancel();
@@ -954,7 +882,7 @@ void ActionPool::undo_running(const std::string& why) {
     remote_->notify({RemoteNotice::Kind::Interrupted, config_.name, a->task->origin->pool, a->task->origin->action, id, {}});
 }
 
-void ActionPool::handle_error(Id id, proto::Error error) {
+void PoolImpl::handle_error(Id id, proto::Error error) {
   PoolAction* a = find(id);
   if (!a) return;
   const Id task_id = a->task->id;
@@ -988,13 +916,13 @@ void ActionPool::handle_error(Id id, proto::Error error) {
   schedule_selection();
 }
 
-void ActionPool::fail_running(proto::Error error) {
+void PoolImpl::fail_running(proto::Error error) {
   if (exec_) handle_error(exec_->action, std::move(error));
 }
 
 // ---- Event Listener interactions --------------------------------------------------------------
 
-void ActionPool::run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
+void PoolImpl::run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
                                   std::vector<ElCommand>& applied, std::function<void()> all_done) {
   if (list.empty() || !els_) {
     all_done();
@@ -1063,7 +991,7 @@ void ActionPool::run_interactions(const std::vector<proto::ElInteraction>& list,
   }
 }
 
-void ActionPool::undo_interactions(const std::vector<ElCommand>& applied) {
+void PoolImpl::undo_interactions(const std::vector<ElCommand>& applied) {
   if (!els_) return;
   for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
     ElCommand c = *it;
@@ -1081,7 +1009,7 @@ void ActionPool::undo_interactions(const std::vector<ElCommand>& applied) {
   }
 }
 
-void ActionPool::stop_task_els(TaskState& task) {
+void PoolImpl::stop_task_els(TaskState& task) {
   std::vector<int> els = std::move(task.els);
   task.els.clear();
   if (!els_) return;
@@ -1098,7 +1026,7 @@ void ActionPool::stop_task_els(TaskState& task) {
 
 // ---- remote Actions (SPEC §1.4) ---------------------------------------------------------------
 
-void ActionPool::send_remote(PoolAction& a) {
+void PoolImpl::send_remote(PoolAction& a) {
   if (!remote_) {
     fail_running(make_error(ErrorCode::Unavailable, "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
                             "pool " + config_.name));
@@ -1159,7 +1087,7 @@ void ActionPool::send_remote(PoolAction& a) {
   });
 }
 
-Result<Id> ActionPool::accept_remote(const RemoteRequest& req) {
+Result<Id> PoolImpl::accept_remote(const RemoteRequest& req) {
   auto def = std::make_shared<proto::Task>();
   def->name = req.action.name;
   def->priority = req.priority;
@@ -1176,14 +1104,14 @@ Result<Id> ActionPool::accept_remote(const RemoteRequest& req) {
   return r;
 }
 
-void ActionPool::remote_remove(Id id) {
+void PoolImpl::remote_remove(Id id) {
   PoolAction* a = find(id);
   if (!a) return;
   if (a->task->origin) a->task->origin->kind = proto::RemoteKind::Unmonitored;  // the origin asked: no notice back
   static_cast<void>(remove_action(id));  // cannot fail: the Action was just found
 }
 
-void ActionPool::remote_notice(const RemoteNotice& n) {
+void PoolImpl::remote_notice(const RemoteNotice& n) {
   PoolAction* a = find(n.origin_action);
   if (!a || a->remote_id != n.remote_action) return;  // stale: that send was taken back
   const bool running = exec_ && exec_->action == a->id;
@@ -1228,7 +1156,7 @@ void ActionPool::remote_notice(const RemoteNotice& n) {
 
 // ---- EL responses (SPEC §1.5) -----------------------------------------------------------------
 
-std::optional<proto::Action> ActionPool::load_action_file(const std::string& filename, proto::Error& err) const {
+std::optional<proto::Action> PoolImpl::load_action_file(const std::string& filename, proto::Error& err) const {
   if (!config_.library) {
     err = make_error(ErrorCode::Conflict, "pool '" + config_.name + "' has no library to load '" + filename + "'", "pool " + config_.name);
     return std::nullopt;
@@ -1252,7 +1180,7 @@ std::optional<proto::Action> ActionPool::load_action_file(const std::string& fil
   return std::move(*l.value);
 }
 
-Status ActionPool::apply_response(const proto::Response& r, const ElContext& from) {
+Status PoolImpl::apply_response(const proto::Response& r, const ElContext& from) {
   const std::string src = "EL " + std::to_string(from.el) + " of Task " + std::to_string(from.task);
   auto fail = [&](ErrorCode code, std::string msg) -> Status {
     proto::Error e = make_error(code, "response '" + r.command + "': " + std::move(msg), src);
@@ -1324,7 +1252,7 @@ Status ActionPool::apply_response(const proto::Response& r, const ElContext& fro
               "pauseTask, resumeTask, addEL, removeEL or setPriority)");
 }
 
-void ActionPool::report_el_error(const ElContext& from, proto::Error error) {
+void PoolImpl::report_el_error(const ElContext& from, proto::Error error) {
   record_error(from.task, from.action, error);
   TaskState* t = find_task(from.task);
   if (!t || t->finished()) return;
@@ -1338,7 +1266,7 @@ void ActionPool::report_el_error(const ElContext& from, proto::Error error) {
 
 // ---- queries --------------------------------------------------------------------------------
 
-std::optional<TaskInfo> ActionPool::task(Id id) const {
+std::optional<TaskInfo> PoolImpl::task(Id id) const {
   auto it = tasks_.find(id);
   if (it == tasks_.end()) return std::nullopt;
   const TaskState& t = *it->second;
@@ -1359,13 +1287,13 @@ std::optional<TaskInfo> ActionPool::task(Id id) const {
   return info;
 }
 
-std::vector<TaskInfo> ActionPool::tasks() const {
+std::vector<TaskInfo> PoolImpl::tasks() const {
   std::vector<TaskInfo> out;
   for (const auto& [id, t] : tasks_) out.push_back(*task(id));
   return out;
 }
 
-std::optional<ActionInfo> ActionPool::action(Id id) const {
+std::optional<ActionInfo> PoolImpl::action(Id id) const {
   const PoolAction* a = find(id);
   if (!a) return std::nullopt;
   ActionInfo info;
@@ -1382,7 +1310,7 @@ std::optional<ActionInfo> ActionPool::action(Id id) const {
   return info;
 }
 
-std::vector<ActionInfo> ActionPool::actions() const {
+std::vector<ActionInfo> PoolImpl::actions() const {
   std::vector<Id> ids;
   for (const auto& a : actions_) ids.push_back(a->id);
   std::sort(ids.begin(), ids.end());
@@ -1391,9 +1319,70 @@ std::vector<ActionInfo> ActionPool::actions() const {
   return out;
 }
 
-std::optional<ActionInfo> ActionPool::running() const {
+std::optional<ActionInfo> PoolImpl::running() const {
   if (!exec_) return std::nullopt;
   return action(exec_->action);
 }
+
+}  // namespace actionpool::engine::detail
+
+// ---- the public facade: every call goes to the private implementation ------------------------
+
+namespace actionpool::engine {
+
+ActionPool::ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
+                       StatsStore& stats, ElPort* els, RemotePort* remote)
+    : impl_(std::make_unique<detail::PoolImpl>(std::move(config), loop, resource, runner, stats, els, remote)) {}
+ActionPool::~ActionPool() = default;
+
+const std::string& ActionPool::name() const { return impl_->name(); }
+hal::EventLoop& ActionPool::loop() { return impl_->loop(); }
+void ActionPool::add_observer(PoolObserver* observer) { impl_->add_observer(observer); }
+void ActionPool::remove_observer(PoolObserver* observer) { impl_->remove_observer(observer); }
+
+proto::Result<Id> ActionPool::add_task(proto::Task task, const TaskStart& start) { return impl_->add_task(std::move(task), start); }
+proto::Result<Id> ActionPool::add_task_file(const std::string& name, const TaskStart& start) {
+  return impl_->add_task_file(name, start);
+}
+proto::Result<Id> ActionPool::add_action(proto::Action action, std::optional<double> priority, proto::ValueMap parameters) {
+  return impl_->add_action(std::move(action), priority, std::move(parameters));
+}
+proto::Result<Id> ActionPool::add_action_to_task(Id task, proto::Action action, std::optional<double> priority) {
+  return impl_->add_action_to_task(task, std::move(action), priority);
+}
+proto::Result<Id> ActionPool::add_placeholder(Id task, std::string name) { return impl_->add_placeholder(task, std::move(name)); }
+proto::Status ActionPool::remove_task(Id task) { return impl_->remove_task(task); }
+proto::Status ActionPool::remove_action(Id action) { return impl_->remove_action(action); }
+proto::Status ActionPool::restart_action(Id action) { return impl_->restart_action(action); }
+proto::Status ActionPool::pause_task(Id task) { return impl_->pause_task(task); }
+proto::Status ActionPool::resume_task(Id task) { return impl_->resume_task(task); }
+proto::Status ActionPool::set_priority(Id task, double priority) { return impl_->set_priority(task, priority); }
+void ActionPool::pause() { impl_->pause(); }
+void ActionPool::resume() { impl_->resume(); }
+bool ActionPool::paused() const { return impl_->paused(); }
+void ActionPool::set_policy(SelectionPolicy policy) { impl_->set_policy(policy); }
+SelectionPolicy ActionPool::policy() const { return impl_->policy(); }
+
+proto::Status ActionPool::apply_response(const proto::Response& response, const ElContext& from) {
+  return impl_->apply_response(response, from);
+}
+void ActionPool::report_el_error(const ElContext& from, proto::Error error) { impl_->report_el_error(from, std::move(error)); }
+
+proto::Result<Id> ActionPool::accept_remote(const RemoteRequest& request) { return impl_->accept_remote(request); }
+void ActionPool::remote_remove(Id action) { impl_->remote_remove(action); }
+void ActionPool::remote_notice(const RemoteNotice& notice) { impl_->remote_notice(notice); }
+
+std::vector<TaskInfo> ActionPool::tasks() const { return impl_->tasks(); }
+std::optional<TaskInfo> ActionPool::task(Id id) const { return impl_->task(id); }
+std::vector<ActionInfo> ActionPool::actions() const { return impl_->actions(); }
+std::optional<ActionInfo> ActionPool::action(Id id) const { return impl_->action(id); }
+std::optional<ActionInfo> ActionPool::running() const { return impl_->running(); }
+const std::vector<ErrorRecord>& ActionPool::errors() const { return impl_->errors(); }
+std::optional<RunningStat> ActionPool::plan_stats(const std::string& action_key) const { return impl_->plan_stats(action_key); }
+double ActionPool::t_ave() const { return impl_->t_ave(); }
+std::size_t ActionPool::size() const { return impl_->size(); }
+void ActionPool::select_now() { impl_->select_now(); }
+std::string ActionPool::definition_key(const proto::Action& action) { return detail::PoolImpl::definition_key(action); }
+bool ActionPool::is_me(const std::string& pool) const { return impl_->is_me(pool); }
 
 }  // namespace actionpool::engine

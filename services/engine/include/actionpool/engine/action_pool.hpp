@@ -6,12 +6,9 @@
 // thread; reservations, EL interactions and aPlans are asynchronous steps driven by the loop.
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <optional>
-#include <random>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "actionpool/engine/el_port.hpp"
@@ -105,6 +102,10 @@ struct ErrorRecord {
   proto::Error error;
 };
 
+namespace detail {
+class PoolImpl;
+}
+
 class ActionPool {
  public:
   ActionPool(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
@@ -113,8 +114,8 @@ class ActionPool {
   ActionPool(const ActionPool&) = delete;
   ActionPool& operator=(const ActionPool&) = delete;
 
-  const std::string& name() const { return config_.name; }
-  hal::EventLoop& loop() { return loop_; }
+  const std::string& name() const;
+  hal::EventLoop& loop();
   void add_observer(PoolObserver* observer);
   void remove_observer(PoolObserver* observer);
 
@@ -138,9 +139,9 @@ class ActionPool {
   proto::Status set_priority(Id task, double priority);
   void pause();                       // the running aPlan / reservation is paused, not aborted
   void resume();
-  bool paused() const { return paused_; }
+  bool paused() const;
   void set_policy(SelectionPolicy policy);
-  SelectionPolicy policy() const { return config_.policy; }
+  SelectionPolicy policy() const;
 
   // ---- Event Listeners ----
   // Apply one command of a triggered EL's response (addAction, removeAction, restartAction,
@@ -160,11 +161,11 @@ class ActionPool {
   std::vector<ActionInfo> actions() const;
   std::optional<ActionInfo> action(Id id) const;
   std::optional<ActionInfo> running() const;
-  const std::vector<ErrorRecord>& errors() const { return errors_; }
+  const std::vector<ErrorRecord>& errors() const;
   // Learned statistics (SPEC §1.7); key = Action definition key (its file name, else its name).
   std::optional<RunningStat> plan_stats(const std::string& action_key) const;
   double t_ave() const;
-  std::size_t size() const { return actions_.size(); }
+  std::size_t size() const;
 
   // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
   void select_now();
@@ -172,108 +173,7 @@ class ActionPool {
   bool is_me(const std::string& pool) const;  // its name or one of its aliases
 
  private:
-  struct DefStats {
-    RunningStat plan;
-    double lambda = 0.1;
-    std::int64_t selected = 0;  // exploratory policy
-  };
-  struct TaskState;
-  struct PoolAction;
-  // What selection reads of each Action, in one contiguous array parallel to actions_.
-  struct Hot {
-    Id id = 0;
-    TaskState* task = nullptr;
-    DefStats* stats = nullptr;
-    const hal::Target* target = nullptr;
-    double added_at = 0;
-    std::optional<double> own_priority;
-    ActionStatus status = ActionStatus::Waiting;
-    bool no_estimate = false;
-    std::uint32_t terms_index = 0;       // its row in terms_ ...
-    std::uint64_t terms_selection = 0;   // ... if it was a candidate of selection number this
-  };
-  struct Execution;
-  enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
-
-  // tasks and tPlan
-  proto::Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
-  void add_next_sets(TaskState& task);
-  void after_action_gone(TaskState& task);
-  void finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error = {});
-  proto::Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
-                           const proto::TaskEntry* entry, int set_gen, std::optional<double> priority);
-  void erase_action(Id action, EventKind why, const std::string& detail = {});
-  PoolAction* find(Id action);
-  const PoolAction* find(Id action) const;
-  TaskState* find_task(Id task);
-  double effective_priority(const PoolAction& a, double now) const;
-  double effective_priority(const Hot& h, double now) const;
-  void set_status(PoolAction& a, ActionStatus status);
-  DefStats& def_stats(const proto::Action& def);
-
-  // selection and execution
-  void schedule_selection();
-  void select();
-  void start(PoolAction& a);
-  void enter_stage(PoolAction& a, Stage stage, ActionStatus status);
-  void begin_el_start();
-  void begin_plan();
-  void plan_done(PlanResult result);
-  void begin_el_final();
-  void complete_running();
-  void finish_completed(Id action);
-  // Interrupt the running Action by its abort stage; true if it is gone now, false if the stage
-  // finishes first (then the pool continues by itself).
-  bool interrupt_running(const std::string& why, bool remove_after);
-  void undo_running(const std::string& why);
-  void fail_running(proto::Error error);
-  void run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
-                        std::vector<ElCommand>& applied, std::function<void()> all_done);
-  void undo_interactions(const std::vector<ElCommand>& applied);
-  void stop_task_els(TaskState& task);
-  void send_remote(PoolAction& a);
-
-  // errors and events
-  void record_error(Id task, Id action, proto::Error error);
-  void handle_error(Id action, proto::Error error);
-  void emit(EventKind kind, Id task, Id action, std::string name, std::string detail = {},
-            std::optional<proto::Error> error = {});
-  std::optional<proto::Action> load_action_file(const std::string& filename, proto::Error& err) const;
-
-  PoolConfig config_;
-  hal::EventLoop& loop_;
-  hal::Resource& resource_;
-  PlanRunner& runner_;
-  StatsStore& stats_;
-  ElPort* els_;
-  RemotePort* remote_;
-  std::vector<PoolObserver*> observers_;
-
-  Id next_task_id_ = 1;
-  Id next_action_id_ = 1;
-  std::map<Id, std::unique_ptr<TaskState>> tasks_;
-  // Dense storage so selection walks contiguous memory; index_ maps id → position.
-  std::vector<std::unique_ptr<PoolAction>> actions_;
-  std::vector<Hot> hot_;
-  std::uint64_t selection_count_ = 0;
-  std::unordered_map<Id, std::size_t> index_;
-  std::map<std::string, std::unique_ptr<DefStats>> def_stats_;
-  RunningStat reservation_stat_;
-  std::unique_ptr<Execution> exec_;
-  std::uint64_t exec_gen_ = 0;
-  bool paused_ = false;
-  bool selection_scheduled_ = false;
-  hal::EventLoop::TimerId selection_timer_ = 0;
-  std::mt19937_64 rng_;
-  std::vector<ErrorRecord> errors_;
-  std::vector<std::pair<std::pair<Id, int>, proto::ElDef>> el_defs_;  // running ELs by (task, EL_ID)
-  // selection buffers, reused: no per-Action allocation while selecting
-  std::vector<std::uint32_t> cand_;       // rows of hot_ that are candidates
-  std::vector<const hal::Target*> cand_targets_;
-  std::vector<std::uint32_t> est_slot_;   // each candidate's slot in estimates_, or kNoSlot
-  std::vector<hal::Estimate> estimates_;
-  std::vector<CandidateTerms> terms_;
-  std::shared_ptr<bool> alive_;
+  std::unique_ptr<detail::PoolImpl> impl_;  // everything else: src/pool_impl.hpp
 };
 
 }  // namespace actionpool::engine

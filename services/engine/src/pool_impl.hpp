@@ -1,0 +1,266 @@
+#pragma once
+// The private implementation of ActionPool (action_pool.hpp shows only the public contract). One
+// PoolImpl per pool; ActionPool forwards every call to it. The code is split by job:
+//   action_pool.cpp   construction, the facade, Tasks and the tPlan, control, queries
+//   pool_selection.cpp  selection (eq. 5.1)
+//   pool_execution.cpp  running one Action: reservation → ELstart → aPlan → ELfinal, end(), errors
+//   el_book.cpp       which ELs are running, per Task; the ELstart/ELfinal interactions
+//   pool_remote.cpp   remote Actions, outbound and inbound (SPEC §1.4)
+//   el_response.cpp   EL responses (SPEC §1.5)
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "actionpool/engine/action_pool.hpp"
+
+namespace actionpool::engine::detail {
+
+class PoolImpl {
+ public:  // private to the engine: only ActionPool and the src/ files see it
+  PoolImpl(PoolConfig config, hal::EventLoop& loop, hal::Resource& resource, PlanRunner& runner,
+             StatsStore& stats, ElPort* els = nullptr, RemotePort* remote = nullptr);
+  ~PoolImpl();
+  PoolImpl(const PoolImpl&) = delete;
+  PoolImpl& operator=(const PoolImpl&) = delete;
+
+  const std::string& name() const { return config_.name; }
+  hal::EventLoop& loop() { return loop_; }
+  void add_observer(PoolObserver* observer);
+  void remove_observer(PoolObserver* observer);
+
+  // ---- control (SPEC §1.6) ----
+  // The Task's entries must be resolved (TaskEntry::action set), as proto::resolve does.
+  proto::Result<Id> add_task(proto::Task task, const TaskStart& start = {});
+  // Load <name> (".xml" optional) from the library's task folders, resolve it and add it.
+  proto::Result<Id> add_task_file(const std::string& name, const TaskStart& start = {});
+  // A single Action: a one-Action placeholder Task is created for it (thesis §5.7.1).
+  proto::Result<Id> add_action(proto::Action action, std::optional<double> priority = {},
+                        proto::ValueMap parameters = {});
+  // An Action added to an existing Task outside its tPlan (an EL's addAction).
+  proto::Result<Id> add_action_to_task(Id task, proto::Action action, std::optional<double> priority = {});
+  // A placeholder Action in a Task: never selected; holds the Task until removed.
+  proto::Result<Id> add_placeholder(Id task, std::string name);
+  proto::Status remove_task(Id task);
+  proto::Status remove_action(Id action);
+  proto::Status restart_action(Id action);   // undo it (if running) and put it back, unchanged
+  proto::Status pause_task(Id task);
+  proto::Status resume_task(Id task);        // also clears a recoverable error
+  proto::Status set_priority(Id task, double priority);
+  void pause();                       // the running aPlan / reservation is paused, not aborted
+  void resume();
+  bool paused() const { return paused_; }
+  void set_policy(SelectionPolicy policy);
+  SelectionPolicy policy() const { return config_.policy; }
+
+  // ---- Event Listeners ----
+  // Apply one command of a triggered EL's response (addAction, removeAction, restartAction,
+  // addTask, removeTask, pauseTask, resumeTask, addEL, removeEL, setPriority).
+  proto::Status apply_response(const proto::Response& response, const ElContext& from);
+  // An error an EL reports: recoverable pauses the EL's Task, fatal fails it.
+  void report_el_error(const ElContext& from, proto::Error error);
+
+  // ---- remote Actions, inbound (called by a RemotePort implementation on this pool's loop) ----
+  proto::Result<Id> accept_remote(const RemoteRequest& request);
+  void remote_remove(Id action);
+  void remote_notice(const RemoteNotice& notice);
+
+  // ---- queries (for the REST layer) ----
+  std::vector<TaskInfo> tasks() const;
+  std::optional<TaskInfo> task(Id id) const;
+  std::vector<ActionInfo> actions() const;
+  std::optional<ActionInfo> action(Id id) const;
+  std::optional<ActionInfo> running() const;
+  const std::vector<ErrorRecord>& errors() const { return errors_; }
+  // Learned statistics (SPEC §1.7); key = Action definition key (its file name, else its name).
+  std::optional<RunningStat> plan_stats(const std::string& action_key) const;
+  double t_ave() const;
+  std::size_t size() const { return actions_.size(); }
+
+  // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
+  void select_now();
+  static std::string definition_key(const proto::Action& action);
+  bool is_me(const std::string& pool) const;  // its name or one of its aliases
+
+  // ---- internals ----
+  struct DefStats {
+    RunningStat plan;
+    double lambda = 0.1;
+    std::int64_t selected = 0;  // exploratory policy
+  };
+  struct TaskState;
+  struct PoolAction;
+  // What selection reads of each Action, in one contiguous array parallel to actions_.
+  struct Hot {
+    Id id = 0;
+    TaskState* task = nullptr;
+    DefStats* stats = nullptr;
+    const hal::Target* target = nullptr;
+    double added_at = 0;
+    std::optional<double> own_priority;
+    ActionStatus status = ActionStatus::Waiting;
+    bool no_estimate = false;
+    std::uint32_t terms_index = 0;       // its row in terms_ ...
+    std::uint64_t terms_selection = 0;   // ... if it was a candidate of selection number this
+  };
+  struct Execution;
+  enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
+
+  // tasks and tPlan
+  proto::Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
+  void add_next_sets(TaskState& task);
+  void after_action_gone(TaskState& task);
+  void finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error = {});
+  proto::Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
+                           const proto::TaskEntry* entry, int set_gen, std::optional<double> priority);
+  void erase_action(Id action, EventKind why, const std::string& detail = {});
+  PoolAction* find(Id action);
+  const PoolAction* find(Id action) const;
+  TaskState* find_task(Id task);
+  double effective_priority(const PoolAction& a, double now) const;
+  double effective_priority(const Hot& h, double now) const;
+  void set_status(PoolAction& a, ActionStatus status);
+  DefStats& def_stats(const proto::Action& def);
+
+  // selection and execution
+  void schedule_selection();
+  void select();
+  void start(PoolAction& a);
+  void enter_stage(PoolAction& a, Stage stage, ActionStatus status);
+  void begin_el_start();
+  void begin_plan();
+  void plan_done(PlanResult result);
+  void begin_el_final();
+  void complete_running();
+  void finish_completed(Id action);
+  // Interrupt the running Action by its abort stage; true if it is gone now, false if the stage
+  // finishes first (then the pool continues by itself).
+  bool interrupt_running(const std::string& why, bool remove_after);
+  void undo_running(const std::string& why);
+  void fail_running(proto::Error error);
+  void run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
+                        std::vector<ElCommand>& applied, std::function<void()> all_done);
+  void undo_interactions(const std::vector<ElCommand>& applied);
+  void stop_task_els(TaskState& task);
+  void send_remote(PoolAction& a);
+
+  // errors and events
+  void record_error(Id task, Id action, proto::Error error);
+  void handle_error(Id action, proto::Error error);
+  void emit(EventKind kind, Id task, Id action, std::string name, std::string detail = {},
+            std::optional<proto::Error> error = {});
+  std::optional<proto::Action> load_action_file(const std::string& filename, proto::Error& err) const;
+
+  PoolConfig config_;
+  hal::EventLoop& loop_;
+  hal::Resource& resource_;
+  PlanRunner& runner_;
+  StatsStore& stats_;
+  ElPort* els_;
+  RemotePort* remote_;
+  std::vector<PoolObserver*> observers_;
+
+  Id next_task_id_ = 1;
+  Id next_action_id_ = 1;
+  std::map<Id, std::unique_ptr<TaskState>> tasks_;
+  // Dense storage so selection walks contiguous memory; index_ maps id → position.
+  std::vector<std::unique_ptr<PoolAction>> actions_;
+  std::vector<Hot> hot_;
+  std::uint64_t selection_count_ = 0;
+  std::unordered_map<Id, std::size_t> index_;
+  std::map<std::string, std::unique_ptr<DefStats>> def_stats_;
+  RunningStat reservation_stat_;
+  std::unique_ptr<Execution> exec_;
+  std::uint64_t exec_gen_ = 0;
+  bool paused_ = false;
+  bool selection_scheduled_ = false;
+  hal::EventLoop::TimerId selection_timer_ = 0;
+  std::mt19937_64 rng_;
+  std::vector<ErrorRecord> errors_;
+  std::vector<std::pair<std::pair<Id, int>, proto::ElDef>> el_defs_;  // running ELs by (task, EL_ID)
+  // selection buffers, reused: no per-Action allocation while selecting
+  std::vector<std::uint32_t> cand_;       // rows of hot_ that are candidates
+  std::vector<const hal::Target*> cand_targets_;
+  std::vector<std::uint32_t> est_slot_;   // each candidate's slot in estimates_, or kNoSlot
+  std::vector<hal::Estimate> estimates_;
+  std::vector<CandidateTerms> terms_;
+  std::shared_ptr<bool> alive_;
+};
+
+// ---- internal state ----
+
+struct RemoteOrigin {
+  std::string pool;
+  Id action = 0;
+  proto::RemoteKind kind = proto::RemoteKind::Monitored;
+};
+
+struct PoolImpl::TaskState {
+  Id id = 0;
+  std::shared_ptr<proto::Task> def;
+  TaskStart start;
+  double base_priority = 0;
+  bool focused = false;
+  TaskStatus status = TaskStatus::Active;  // Active / Idle / Completed / Failed / Removed
+  bool paused = false;
+  std::optional<proto::Error> error;
+  bool placeholder = false;
+  std::vector<std::vector<std::size_t>> sets;  // entry indices of each set of the tPlan
+  std::size_t next_set = 0;
+  int set_gen = 0;       // generation of the current set (grows with replays)
+  int set_pending = 0;   // Actions of the current set still in the pool
+  int live = 0;          // all Actions of the Task in the pool
+  int cycles = 0;
+  bool added_this_cycle = false;
+  std::vector<int> els;  // EL_IDs of its running ELs
+  std::optional<RemoteOrigin> origin;  // a remote Action received from another pool
+
+  double priority(double focus_bonus) const { return base_priority + (focused ? focus_bonus : 0.0); }
+  bool finished() const {
+    return status == TaskStatus::Completed || status == TaskStatus::Failed || status == TaskStatus::Removed;
+  }
+};
+
+struct PoolImpl::PoolAction {
+  Id id = 0;
+  TaskState* task = nullptr;
+  std::shared_ptr<const proto::Action> def;
+  proto::ValueMap params;
+  hal::Target target;
+  ActionStatus status = ActionStatus::Waiting;
+  std::optional<double> own_priority;
+  double added_at = 0;
+  int set_gen = -1;  // -1: not part of a tPlan set (EL-added, placeholder)
+  int order = 0;
+  DefStats* stats = nullptr;
+  int failures = 0;
+  proto::RemoteKind remote = proto::RemoteKind::None;
+  std::string remote_pool;
+  Id remote_id = 0;
+};
+
+struct PoolImpl::Execution {
+  Id action = 0;
+  Stage stage = Stage::Reserving;
+  std::uint64_t gen = 0;
+  std::unique_ptr<hal::Reservation> reservation;
+  std::unique_ptr<PlanRun> run;
+  double started_at = 0;
+  double stage_started_at = 0;
+  double expected_tr = 0, expected_vr = 0;
+  double t_p = 0, v_p = 0;
+  double paused_total = 0;        // time spent paused, whole execution
+  double stage_paused_total = 0;  // time spent paused in the current stage
+  double paused_at = -1;
+  bool plan_deferred = false;     // ELstart ended while the pool was paused
+  std::vector<ElCommand> applied_start;
+  bool abort_requested = false;   // stage must finish first (ELstart, sending)
+  bool remove_after = false;
+  std::string abort_reason;
+};
+
+}  // namespace actionpool::engine::detail
