@@ -8,12 +8,15 @@
 //   pool_remote.cpp   remote Actions, outbound and inbound (SPEC §1.4)
 //   el_response.cpp   EL responses (SPEC §1.5)
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <unordered_map>
+#include <string_view>
 #include <vector>
 
 #include "actionpool/engine/action_pool.hpp"
@@ -262,5 +265,27 @@ struct PoolImpl::Execution {
   bool remove_after = false;
   std::string abort_reason;
 };
+
+// ---- small helpers shared by the src/ files ----
+
+inline constexpr std::uint32_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
+
+inline proto::Error no_such(std::string_view what, Id id, const std::string& pool) {
+  return proto::make_error(proto::ErrorCode::NotFound,
+                           "no " + std::string(what) + " " + std::to_string(id) + " in pool '" + pool + "'", "pool " + pool);
+}
+
+inline std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+inline proto::Value param_value(const proto::Parameter& p) {
+  if (p.type != proto::ValueType::Unknown) {
+    if (auto v = proto::Value::parse(p.type, p.value)) return *v;
+  }
+  return proto::Value(p.value);
+}
 
 }  // namespace actionpool::engine::detail

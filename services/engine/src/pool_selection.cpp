@@ -1,0 +1,169 @@
+// Selection by thesis eq. 5.1 (SPEC §1.2): one pass over the hot rows, one estimate_batch.
+#include "pool_impl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "actionpool/proto/xml.hpp"
+
+namespace actionpool::engine::detail {
+
+using proto::ErrorCode;
+using proto::make_error;
+using proto::Result;
+using proto::Status;
+
+// ---- selection (thesis eq. 5.1, SPEC §1.2) ----------------------------------------------------
+
+void PoolImpl::schedule_selection() {
+  if (selection_scheduled_) return;
+  selection_scheduled_ = true;
+  std::weak_ptr<bool> alive = alive_;
+  selection_timer_ = loop_.post([this, alive] {
+    if (auto a = alive.lock(); !a || !*a) return;
+    selection_scheduled_ = false;
+    select();
+  });
+}
+
+void PoolImpl::select_now() {
+  if (selection_scheduled_) {
+    loop_.cancel(selection_timer_);
+    selection_scheduled_ = false;
+  }
+  select();
+}
+
+void PoolImpl::select() {
+  if (paused_) return;  // resume() selects again
+  // Stages that must finish first; the pool selects again when they do.
+  if (exec_ && (exec_->stage == Stage::ElFinal || exec_->stage == Stage::Sending || exec_->abort_requested ||
+                exec_->plan_deferred))
+    return;
+  const double now = loop_.now();
+  const Id running_id = exec_ ? exec_->action : 0;
+  cand_.clear();
+  cand_targets_.clear();
+  est_slot_.clear();
+  // One pass over the contiguous hot rows; PoolAction itself is not touched while selecting.
+  ++selection_count_;
+  for (std::size_t i = 0; i < hot_.size(); ++i) {
+    const Hot& h = hot_[i];
+    const bool running = h.id == running_id;
+    if (!running && h.status != ActionStatus::Waiting) continue;
+    if (h.task->paused) continue;
+    cand_.push_back(static_cast<std::uint32_t>(i));
+    // The running Action needs no more context switch once reserved.
+    if (h.no_estimate || (running && exec_->stage != Stage::Reserving)) {
+      est_slot_.push_back(kNoSlot);
+    } else {
+      est_slot_.push_back(static_cast<std::uint32_t>(cand_targets_.size()));
+      cand_targets_.push_back(h.target);
+    }
+  }
+  if (cand_.empty()) return;
+  estimates_.assign(cand_targets_.size(), hal::Estimate{});
+  if (!cand_targets_.empty()) resource_.estimate_batch(resource_.state(), cand_targets_, estimates_);
+
+  const double tave = t_ave();
+  // Wind-down of the running Action: its remaining expected time (thesis §5.2 future work);
+  // the static per-pool value when it has no expected time at all.
+  double t_w = 0, v_w = 0;
+  if (exec_) {
+    const double expected = exec_->expected_tr + exec_->t_p;
+    if (expected > 0) {
+      double paused = exec_->paused_total;
+      if (exec_->paused_at >= 0) paused += now - exec_->paused_at;
+      t_w = std::max(0.0, expected - (now - exec_->started_at - paused));
+      v_w = exec_->v_p + (exec_->stage == Stage::Reserving ? exec_->expected_vr : 0.0);
+    } else {
+      t_w = config_.static_wind_down;
+      v_w = config_.static_wind_down_var;
+    }
+  }
+  terms_.resize(cand_.size());
+  const bool exploratory = config_.policy == SelectionPolicy::Exploratory;
+  constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
+  std::size_t best = kNoBest;
+  for (std::size_t k = 0; k < cand_.size(); ++k) {
+    Hot& a = hot_[cand_[k]];
+    CandidateTerms& T = terms_[k];
+    T.action = a.id;
+    T.task = a.task->id;
+    T.running = a.id == running_id;
+    T.p = effective_priority(a, now);
+    T.t_p = a.stats->plan.mean;
+    T.v_p = a.stats->plan.var;
+    T.reachable = true;
+    if (est_slot_[k] == kNoSlot) {
+      T.t_r = T.v_r = 0;
+    } else {
+      const hal::Estimate& e = estimates_[est_slot_[k]];
+      T.t_r = e.time;
+      T.v_r = e.variance;
+      T.reachable = e.reachable;
+    }
+    T.t_ave = tave;
+    if (T.running) {
+      T.t_w = T.v_w = 0;
+      T.t = T.t_p + T.t_r + std::sqrt(T.v_p + T.v_r);                          // thesis eq. 5.1
+    } else {
+      T.t_w = t_w;
+      T.v_w = v_w;
+      T.t = T.t_p + T.t_r + T.t_w + std::sqrt(T.v_p + T.v_r + T.v_w);          // thesis eq. 5.1
+    }
+    T.lambda = T.p + std::exp(-T.t / tave);                                   // thesis eq. 5.1
+    T.score = exploratory ? T.lambda - config_.exploration_weight * std::log1p(static_cast<double>(a.stats->selected))
+                          : T.lambda;
+    a.terms_selection = selection_count_;
+    a.terms_index = static_cast<std::uint32_t>(k);
+    if (!T.reachable) continue;
+    if (best == kNoBest) {
+      best = k;
+      continue;
+    }
+    const CandidateTerms& B = terms_[best];
+    if (T.score > B.score) {
+      best = k;
+    } else if (T.score == B.score) {
+      const Hot& b = hot_[cand_[best]];
+      if (a.added_at < b.added_at || (a.added_at == b.added_at && a.id < b.id)) best = k;
+    }
+  }
+  if (best == kNoBest) return;  // nothing reachable
+  if (config_.policy == SelectionPolicy::Roulette) {
+    double sum = 0;
+    for (const auto& T : terms_)
+      if (T.reachable) sum += std::max(0.0, T.score);
+    if (sum > 0) {
+      double r = std::uniform_real_distribution<double>(0.0, sum)(rng_);
+      for (std::size_t k = 0; k < terms_.size(); ++k) {
+        if (!terms_[k].reachable) continue;
+        const double w = std::max(0.0, terms_[k].score);
+        if (w <= 0) continue;
+        best = k;
+        if (r < w) break;
+        r -= w;
+      }
+    }
+  }
+  const Id chosen = terms_[best].action;
+  if (!observers_.empty()) {
+    PoolEvent e;
+    e.kind = EventKind::Selected;
+    e.time = now;
+    e.pool = config_.name;
+    e.task = terms_[best].task;
+    e.action = chosen;
+    e.name = actions_[cand_[best]]->def->name;
+    e.candidates = std::span<const CandidateTerms>(terms_.data(), terms_.size());
+    e.chosen = &terms_[best];
+    for (auto* o : observers_) o->on_event(e);
+  }
+  if (chosen == running_id) return;
+  if (exec_ && !interrupt_running("preempted by Action " + std::to_string(chosen), false)) return;
+  if (PoolAction* a = find(chosen); a && a->status == ActionStatus::Waiting && !paused_) start(*a);
+}
+
+}  // namespace actionpool::engine::detail
