@@ -27,6 +27,13 @@ PoolImpl::PoolImpl(PoolConfig config, hal::EventLoop& loop, hal::Resource& resou
       remote_(remote),
       rng_(config_.seed),
       alive_(std::make_shared<bool>(true)) {
+  // A configuration with bad numbers is reported and its bad fields replaced by the defaults
+  // (issue 12, point 10); check() lets a caller refuse it first.
+  if (auto bad = config_problems(config_, true); !bad.empty())
+    errors_.push_back({loop_.now(), 0, 0,
+                       proto::make_error(ErrorCode::InvalidArgument, "pool '" + config_.name + "': bad configuration (" + bad +
+                                                                         "); the defaults are used for them",
+                                         "pool " + config_.name)});
   if (auto s = stats_.reservation_time(config_.name)) {
     reservation_stat_ = *s;
   } else {
@@ -37,6 +44,7 @@ PoolImpl::PoolImpl(PoolConfig config, hal::EventLoop& loop, hal::Resource& resou
 PoolImpl::~PoolImpl() {
   *alive_ = false;
   if (selection_scheduled_) loop_.cancel(selection_timer_);
+  if (recheck_scheduled_) loop_.cancel(recheck_timer_);
   if (exec_) {
     if (exec_->reservation) exec_->reservation->cancel();
     if (exec_->run) exec_->run->abort();
@@ -48,6 +56,100 @@ void PoolImpl::add_observer(PoolObserver* observer) {
 }
 void PoolImpl::remove_observer(PoolObserver* observer) {
   observers_.erase(std::remove(observers_.begin(), observers_.end(), observer), observers_.end());
+}
+
+// ---- bad numbers (issue 12, point 10) --------------------------------------------------------
+
+namespace {
+bool finite(double v) { return std::isfinite(v); }
+std::string text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
+// The fields of `c` that are not usable, as "name = value (why)", joined; with fix, each is reset
+// to its default.
+std::string PoolImpl::config_problems(PoolConfig& c, bool fix) {
+  const PoolConfig d;
+  std::string out;
+  auto bad = [&](const char* name, double& field, double def, bool ok, const char* rule) {
+    if (ok) return;
+    if (!out.empty()) out += "; ";
+    out += std::string(name) + " = " + text(field) + " (" + rule + ")";
+    if (fix) field = def;
+  };
+  bad("t_ave_min", c.t_ave_min, d.t_ave_min, finite(c.t_ave_min) && c.t_ave_min > 0, "must be a finite number > 0");
+  bad("t_ave_initial", c.t_ave_initial, d.t_ave_initial, finite(c.t_ave_initial) && c.t_ave_initial >= 0,
+      "must be a finite number >= 0");
+  bad("reservation_lambda", c.reservation_lambda, d.reservation_lambda,
+      finite(c.reservation_lambda) && c.reservation_lambda > 0 && c.reservation_lambda <= 1, "must be in (0, 1]");
+  bad("focus_bonus", c.focus_bonus, d.focus_bonus, finite(c.focus_bonus), "must be finite");
+  bad("aging_rate", c.aging_rate, d.aging_rate, finite(c.aging_rate) && c.aging_rate >= 0, "must be a finite number >= 0");
+  bad("exploration_weight", c.exploration_weight, d.exploration_weight, finite(c.exploration_weight), "must be finite");
+  bad("static_wind_down", c.static_wind_down, d.static_wind_down, finite(c.static_wind_down) && c.static_wind_down >= 0,
+      "must be a finite number >= 0");
+  bad("static_wind_down_var", c.static_wind_down_var, d.static_wind_down_var,
+      finite(c.static_wind_down_var) && c.static_wind_down_var >= 0, "must be a finite number >= 0");
+  bad("recheck_interval", c.recheck_interval, d.recheck_interval, finite(c.recheck_interval) && c.recheck_interval > 0,
+      "must be a finite number > 0");
+  bad("zero_time_yield", c.zero_time_yield, d.zero_time_yield, finite(c.zero_time_yield) && c.zero_time_yield > 0,
+      "must be a finite number > 0");
+  double budget = c.zero_time_budget, retries = c.retry_limit;
+  bad("zero_time_budget", budget, d.zero_time_budget, c.zero_time_budget > 0, "must be > 0");
+  bad("retry_limit", retries, d.retry_limit, c.retry_limit >= 0, "must be >= 0");
+  c.zero_time_budget = static_cast<int>(budget);
+  c.retry_limit = static_cast<int>(retries);
+  return out;
+}
+
+Status PoolImpl::check(const PoolConfig& config) {
+  PoolConfig c = config;
+  if (auto bad = config_problems(c, false); !bad.empty())
+    return make_error(ErrorCode::InvalidArgument, "pool '" + config.name + "': bad configuration: " + bad, "pool " + config.name);
+  return {};
+}
+
+Status PoolImpl::check_priority(double p, const std::string& what) {
+  if (finite(p)) return {};
+  return make_error(ErrorCode::InvalidArgument, what + ": priority " + text(p) + " is not a finite number");
+}
+
+// What an Action definition must hold before it enters a pool: a finite, non-negative time prior
+// and variance, a learning weight in (0, 1], a finite location and tolerances, a finite priority.
+Status PoolImpl::check_action(const proto::Action& def) {
+  const std::string where = def.source_file.empty() ? "Action '" + def.name + "'" : def.source_file;
+  auto refuse = [&](std::string msg) -> Status {
+    return make_error(ErrorCode::InvalidArgument, "Action '" + def.name + "': " + std::move(msg), where);
+  };
+  if (!finite(def.time_mean) || def.time_mean < 0)
+    return refuse("time mean " + text(def.time_mean) + " must be a finite number >= 0");
+  if (!finite(def.time_var) || def.time_var < 0)
+    return refuse("time variance " + text(def.time_var) + " must be a finite number >= 0");
+  if (!finite(def.lambda) || def.lambda <= 0 || def.lambda > 1)
+    return refuse("learning weight lambda " + text(def.lambda) + " must be in (0, 1]");
+  for (double v : def.location)
+    if (!finite(v)) return refuse("location coordinate " + text(v) + " is not a finite number");
+  for (double v : def.sigma)
+    if (!finite(v) || v < 0) return refuse("location tolerance (sigma) " + text(v) + " must be a finite number >= 0");
+  if (def.priority && !finite(*def.priority)) return refuse("priority " + text(*def.priority) + " is not a finite number");
+  return {};
+}
+
+Status PoolImpl::check_task(const proto::Task& task, const TaskStart& start) const {
+  if (auto s = check_priority(task.priority, "Task '" + task.name + "'"); !s.ok()) return s;
+  if (start.priority)
+    if (auto s = check_priority(*start.priority, "start of Task '" + task.name + "'"); !s.ok()) return s;
+  for (const auto& e : task.entries) {
+    if (!e.action) continue;
+    if (auto s = check_action(*e.action); !s.ok()) {
+      proto::Error err = s.error();
+      err.message = "Task '" + task.name + "', entry '" + e.filename + "' (line " + std::to_string(e.line) + "): " + err.message;
+      return err;
+    }
+  }
+  return {};
 }
 
 bool PoolImpl::is_me(const std::string& pool) const {
@@ -148,6 +250,7 @@ Result<Id> PoolImpl::add_task(proto::Task task, const TaskStart& start) {
                         "pool " + config_.name);
     }
   }
+  if (auto s = check_task(task, start); !s.ok()) return s.error();
   return create_task(std::make_shared<proto::Task>(std::move(task)), start, false);
 }
 
@@ -246,6 +349,7 @@ Result<Id> PoolImpl::insert_action(TaskState& task, std::shared_ptr<const proto:
   // Unmonitored/monitored remote Actions do not use this resource and a mutual original holds it
   // where it is; objectID=1 never needs a context switch.
   h.no_estimate = a->target.is_self() || a->remote != proto::RemoteKind::None;
+  h.direct = sent_directly(*a);
   hot_.push_back(h);
   actions_.push_back(std::move(a));
   ++task.live;
@@ -255,7 +359,8 @@ Result<Id> PoolImpl::insert_action(TaskState& task, std::shared_ptr<const proto:
 }
 
 void PoolImpl::add_next_sets(TaskState& task) {
-  while (!task.finished() && task.set_pending == 0) {
+  // An added placeholder holds the Task at its next wall (thesis §5.2 "on hold", SPEC §1.4).
+  while (!task.finished() && task.set_pending == 0 && task.holding == 0) {
     if (task.next_set < task.sets.size()) {
       const auto& set = task.sets[task.next_set++];
       const int gen = ++task.set_gen;
@@ -304,12 +409,11 @@ void PoolImpl::finish_task(TaskState& task, TaskStatus status, std::optional<pro
   task.status = status;
   if (error) task.error = error;
   // A remote Action that failed here is reported to its origin once, before it is removed.
-  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_ && status == TaskStatus::Failed) {
+  if (status == TaskStatus::Failed) {
     Id remote_id = 0;
     for (const auto& a : actions_)
       if (a->task == &task) remote_id = a->id;
-    remote_->notify({RemoteNotice::Kind::Failed, config_.name, task.origin->pool, task.origin->action, remote_id, task.error});
-    task.origin->kind = proto::RemoteKind::Unmonitored;  // no Removed notice after the failure
+    notify_origin(task, RemoteNotice::Kind::Failed, remote_id, task.error);  // no Removed notice after it
   }
   // Its running Action first (by its abort stage), then the rest of its Actions and its ELs.
   if (exec_) {
@@ -317,19 +421,52 @@ void PoolImpl::finish_task(TaskState& task, TaskStatus status, std::optional<pro
   }
   std::vector<Id> ids;
   for (const auto& a : actions_)
-    if (a->task == &task && !(exec_ && exec_->action == a->id)) ids.push_back(a->id);
+    if (a->task == &task && !is_running(a->id)) ids.push_back(a->id);
   for (Id id : ids) erase_action(id, EventKind::Removed, "task " + std::string(to_string(status)));
   stop_task_els(task);
   const EventKind kind = status == TaskStatus::Completed ? EventKind::TaskCompleted
                          : status == TaskStatus::Failed  ? EventKind::TaskFailed
                                                          : EventKind::TaskRemoved;
   emit(kind, task.id, 0, task.def->name, {}, task.error);
+  forget_finished(task.id);
   schedule_selection();
+}
+
+// Finished Tasks are kept for queries, the newest finished_tasks_kept of them (at least the one
+// that just finished); history belongs to the execution log (issue 12, point 12). A Task whose
+// last Action is still finishing its stage is kept until a later round.
+void PoolImpl::forget_finished(Id id) {
+  const std::size_t keep = std::max<std::size_t>(config_.finished_tasks_kept, 1);
+  for (auto it = finished_.begin(); it != finished_.end() && finished_.size() >= keep;) {
+    auto t = tasks_.find(*it);
+    if (t == tasks_.end() || t->second->live == 0) {
+      if (t != tasks_.end()) tasks_.erase(t);
+      it = finished_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  finished_.push_back(id);
+}
+
+bool PoolImpl::is_running(Id action) const { return exec_ && exec_->action == action; }
+
+void PoolImpl::remove(Id id, const std::string& why) {
+  if (is_running(id)) {
+    interrupt_running(why, true);  // by its abort stage; it may finish that stage first
+  } else {
+    erase_action(id, EventKind::Removed, why);
+  }
 }
 
 void PoolImpl::erase_action(Id id, EventKind why, const std::string& detail) {
   auto it = index_.find(id);
   if (it == index_.end()) return;
+  // Never leave an execution without its Action (issue 12, point 1): callers go through remove(),
+  // which uses the abort stages; this is the last guard.
+  if (is_running(id) && why != EventKind::Completed) undo_running(detail.empty() ? "removed" : detail);
+  clear_unreachable(id);
+  it = index_.find(id);
   const std::size_t pos = it->second;
   std::unique_ptr<PoolAction> a = std::move(actions_[pos]);
   if (pos + 1 != actions_.size()) {
@@ -346,13 +483,11 @@ void PoolImpl::erase_action(Id id, EventKind why, const std::string& detail) {
       (a->remote == proto::RemoteKind::Monitored || a->remote == proto::RemoteKind::Mutual)) {
     remote_->remove(a->remote_pool, a->remote_id);
   }
-  if (why != EventKind::Completed && task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_ &&
-      why == EventKind::Removed) {
-    remote_->notify({RemoteNotice::Kind::Removed, config_.name, task.origin->pool, task.origin->action, id, {}});
-  }
+  if (why == EventKind::Removed) notify_origin(task, RemoteNotice::Kind::Removed, id);
   emit(why, task.id, id, a->def->name, detail);
   --task.live;
   if (a->set_gen >= 0 && a->set_gen == task.set_gen) --task.set_pending;
+  if (a->holds) --task.holding;
   after_action_gone(task);
   schedule_selection();
 }
@@ -360,6 +495,9 @@ void PoolImpl::erase_action(Id id, EventKind why, const std::string& detail) {
 // ---- control (SPEC §1.6) ----------------------------------------------------------------------
 
 Result<Id> PoolImpl::add_action(proto::Action action, std::optional<double> priority, proto::ValueMap parameters) {
+  if (priority)
+    if (auto s = check_priority(*priority, "Action '" + action.name + "'"); !s.ok()) return s.error();
+  if (auto s = check_action(action); !s.ok()) return s.error();
   auto def = std::make_shared<proto::Task>();
   def->name = action.name;
   def->priority = priority.value_or(action.priority.value_or(0.0));
@@ -375,6 +513,9 @@ Result<Id> PoolImpl::add_action(proto::Action action, std::optional<double> prio
 Result<Id> PoolImpl::add_action_to_task(Id task_id, proto::Action action, std::optional<double> priority) {
   TaskState* task = find_task(task_id);
   if (!task || task->finished()) return no_such("Task", task_id, config_.name);
+  if (priority)
+    if (auto s = check_priority(*priority, "Action '" + action.name + "'"); !s.ok()) return s.error();
+  if (auto s = check_action(action); !s.ok()) return s.error();
   if (task->status == TaskStatus::Idle) task->status = TaskStatus::Active;
   return insert_action(*task, std::make_shared<const proto::Action>(std::move(action)), nullptr, -1, priority);
 }
@@ -384,7 +525,12 @@ Result<Id> PoolImpl::add_placeholder(Id task_id, std::string name) {
   if (!task || task->finished()) return no_such("Task", task_id, config_.name);
   proto::Action a;
   a.name = std::move(name);
-  return insert_action(*task, std::make_shared<const proto::Action>(std::move(a)), nullptr, -1, std::nullopt);
+  auto r = insert_action(*task, std::make_shared<const proto::Action>(std::move(a)), nullptr, -1, std::nullopt);
+  if (r.ok()) {  // it holds the Task at its next wall until it is removed (issue 12, point 3)
+    find(r.value())->holds = true;
+    ++task->holding;
+  }
+  return r;
 }
 
 Status PoolImpl::remove_task(Id id) {
@@ -397,11 +543,7 @@ Status PoolImpl::remove_task(Id id) {
 Status PoolImpl::remove_action(Id id) {
   PoolAction* a = find(id);
   if (!a) return no_such("Action", id, config_.name);
-  if (exec_ && exec_->action == id) {
-    interrupt_running("removed", true);
-  } else {
-    erase_action(id, EventKind::Removed, "removed");
-  }
+  remove(id, "removed");
   schedule_selection();
   return {};
 }
@@ -423,6 +565,14 @@ Status PoolImpl::pause_task(Id id) {
   if (exec_) {
     if (auto* r = find(exec_->action); r && r->task == task) interrupt_running("task paused", false);
   }
+  // Its monitored Actions in other pools are aborted there too, to run again on resume (issue 12,
+  // point 4); a mutual one is the running Action above, and ending it takes its remote one back.
+  std::vector<Id> remote;
+  for (const auto& a : actions_)
+    if (a->task == task && a->remote == proto::RemoteKind::Monitored && a->status == ActionStatus::RemotePending)
+      remote.push_back(a->id);
+  for (Id r : remote)
+    if (PoolAction* a = find(r)) take_back(*a, "task paused");
   schedule_selection();
   return {};
 }
@@ -441,6 +591,7 @@ Status PoolImpl::resume_task(Id id) {
 Status PoolImpl::set_priority(Id id, double priority) {
   TaskState* task = find_task(id);
   if (!task || task->finished()) return no_such("Task", id, config_.name);
+  if (auto s = check_priority(priority, "Task '" + task->def->name + "'"); !s.ok()) return s;
   task->base_priority = priority;
   emit(EventKind::PriorityChanged, id, 0, task->def->name, number(task->priority(config_.focus_bonus)));
   schedule_selection();
@@ -502,7 +653,7 @@ std::optional<TaskInfo> PoolImpl::task(Id id) const {
   for (const auto& a : actions_)
     if (a->task == &t) info.actions.push_back(a->id);
   std::sort(info.actions.begin(), info.actions.end());
-  info.els = t.els;
+  info.els = el_book_.of(t.id);
   info.error = t.error;
   info.placeholder = t.placeholder;
   return info;
@@ -604,6 +755,7 @@ double ActionPool::t_ave() const { return impl_->t_ave(); }
 std::size_t ActionPool::size() const { return impl_->size(); }
 void ActionPool::select_now() { impl_->select_now(); }
 std::string ActionPool::definition_key(const proto::Action& action) { return detail::PoolImpl::definition_key(action); }
+proto::Status ActionPool::check(const PoolConfig& config) { return detail::PoolImpl::check(config); }
 bool ActionPool::is_me(const std::string& pool) const { return impl_->is_me(pool); }
 
 }  // namespace actionpool::engine

@@ -16,13 +16,33 @@ using proto::Status;
 
 // ---- Event Listener interactions --------------------------------------------------------------
 
+// Every EL start and stop of this pool: the book first, then the event, then the port.
+void PoolImpl::el_apply(ElCommand c, const std::string& note, ElDone done) {
+  const std::string detail = "EL " + std::to_string(c.el) + (note.empty() ? "" : " (" + note + ")");
+  if (c.kind == ElCommand::Kind::Start) {
+    el_book_.start(c.task, c.el, c.def);
+    emit(EventKind::ElStarted, c.task, c.action, c.def ? c.def->exe_filename : c.filename, detail);
+  } else {
+    std::optional<proto::ElDef> def = el_book_.stop(c.task, c.el);
+    if (!c.def) c.def = std::move(def);
+    emit(EventKind::ElStopped, c.task, c.action, c.def ? c.def->exe_filename : c.filename, detail);
+  }
+  if (!els_) {
+    if (done) done(make_error(ErrorCode::Unavailable, "pool '" + config_.name + "' has no EL port", "pool " + config_.name));
+    return;
+  }
+  if (!done) done = [](const Status&) {};
+  els_->apply(c, std::move(done));
+}
+
 void PoolImpl::run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
-                                  std::vector<ElCommand>& applied, std::function<void()> all_done) {
+                                std::vector<ElCommand>& applied, std::function<void(Status)> all_done) {
   if (list.empty() || !els_) {
-    all_done();
+    all_done({});
     return;
   }
   std::vector<ElCommand> cmds;
+  std::optional<proto::Error> first_error;  // an EL that cannot be started: the Action does not run unguarded
   for (const auto& ia : list) {
     ElCommand c;
     c.kind = ia.kind == proto::ElInteraction::Kind::Add ? ElCommand::Kind::Start : ElCommand::Kind::Stop;
@@ -32,55 +52,45 @@ void PoolImpl::run_interactions(const std::vector<proto::ElInteraction>& list, c
     c.el = ia.el_id;
     c.filename = ia.filename;
     if (c.kind == ElCommand::Kind::Start) {
+      std::optional<proto::Error> why;
       if (ia.header) {
         c.def = ia.header;
       } else if (!ia.filename.empty() && config_.library) {
         if (auto p = config_.library->find(config_.library->el_dirs, ia.filename)) {
           auto l = proto::load_el(*p);
           if (l) c.def = *l.value;
-          else record_error(a.task->id, a.id, make_error(ErrorCode::InvalidArgument, l.diagnostics.str(), p->string()));
+          else why = make_error(ErrorCode::InvalidArgument, l.diagnostics.str(), p->string());
         }
       }
       if (!c.def) {
-        record_error(a.task->id, a.id, make_error(ErrorCode::NotFound,
-                                                  "EL " + std::to_string(ia.el_id) + ": no definition for '" + ia.filename + "'",
-                                                  "Action " + a.def->name));
+        if (!why)
+          why = make_error(ErrorCode::NotFound, "EL " + std::to_string(ia.el_id) + ": no definition for '" + ia.filename + "'",
+                           "Action " + a.def->name);
+        if (!first_error) first_error = why;
         continue;
       }
+    } else if (!c.def) {
+      if (const proto::ElDef* d = el_book_.def(c.task, c.el)) c.def = *d;  // so an undo can start it again
     }
     cmds.push_back(std::move(c));
   }
-  auto pending = std::make_shared<std::size_t>(cmds.size());
   if (cmds.empty()) {
-    all_done();
+    all_done(first_error ? Status(*first_error) : Status{});
     return;
   }
-  auto done = std::make_shared<std::function<void()>>(std::move(all_done));
+  struct Pending {
+    std::size_t left = 0;
+    std::optional<proto::Error> error;
+    std::function<void(Status)> done;
+  };
+  auto pending = std::make_shared<Pending>(Pending{cmds.size(), first_error, std::move(all_done)});
   std::weak_ptr<bool> alive = alive_;
   for (auto& c : cmds) {
-    // Bookkeeping of running ELs per Task, so removing a Task stops them and undo can restart.
-    const auto key = std::make_pair(c.task, c.el);
-    if (c.kind == ElCommand::Kind::Start) {
-      if (TaskState* t = find_task(c.task)) {
-        if (std::find(t->els.begin(), t->els.end(), c.el) == t->els.end()) t->els.push_back(c.el);
-      }
-      el_defs_.erase(std::remove_if(el_defs_.begin(), el_defs_.end(), [&](const auto& e) { return e.first == key; }), el_defs_.end());
-      el_defs_.emplace_back(key, *c.def);
-      emit(EventKind::ElStarted, c.task, c.action, c.def->exe_filename, "EL " + std::to_string(c.el));
-    } else {
-      if (TaskState* t = find_task(c.task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), c.el), t->els.end());
-      if (!c.def) {
-        for (const auto& e : el_defs_)
-          if (e.first == key) c.def = e.second;
-      }
-      emit(EventKind::ElStopped, c.task, c.action, c.def ? c.def->exe_filename : c.filename, "EL " + std::to_string(c.el));
-    }
     applied.push_back(c);
-    const Id task_id = a.task->id, action_id = a.id;
-    els_->apply(c, [this, pending, done, alive, task_id, action_id](Status s) {
+    el_apply(c, {}, [pending, alive](Status s) {
       if (auto l = alive.lock(); !l || !*l) return;
-      if (!s.ok()) record_error(task_id, action_id, s.error());
-      if (--*pending == 0) (*done)();
+      if (!s.ok() && !pending->error) pending->error = s.error();
+      if (--pending->left == 0) pending->done(pending->error ? Status(*pending->error) : Status{});
     });
   }
 }
@@ -90,31 +100,25 @@ void PoolImpl::undo_interactions(const std::vector<ElCommand>& applied) {
   for (auto it = applied.rbegin(); it != applied.rend(); ++it) {
     ElCommand c = *it;
     if (c.kind == ElCommand::Kind::Start) {
+      if (!el_book_.running(c.task, c.el)) continue;  // already stopped (its Task ended, removeEL)
       c.kind = ElCommand::Kind::Stop;
-      if (TaskState* t = find_task(c.task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), c.el), t->els.end());
     } else {
       if (!c.def) continue;  // an EL this pool never saw started cannot be restarted
       c.kind = ElCommand::Kind::Start;
-      if (TaskState* t = find_task(c.task)) t->els.push_back(c.el);
     }
-    emit(c.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, c.task, c.action,
-         c.def ? c.def->exe_filename : c.filename, "EL " + std::to_string(c.el) + " (undo ELstart)");
-    els_->apply(c, [](const Status&) {});
+    el_apply(c, "undo ELstart");
   }
 }
 
 void PoolImpl::stop_task_els(TaskState& task) {
-  std::vector<int> els = std::move(task.els);
-  task.els.clear();
-  if (!els_) return;
+  const std::vector<int> els = el_book_.of(task.id);
   for (int el : els) {
     ElCommand c;
     c.kind = ElCommand::Kind::Stop;
     c.pool = config_.name;
     c.task = task.id;
     c.el = el;
-    emit(EventKind::ElStopped, task.id, 0, {}, "EL " + std::to_string(el) + " (Task ended)");
-    els_->apply(c, [](const Status&) {});
+    el_apply(c, "Task ended");
   }
 }
 

@@ -97,15 +97,12 @@ Status PoolImpl::apply_response(const proto::Response& r, const ElContext& from)
       auto l = proto::load_el(*p);
       if (!l) return fail(ErrorCode::InvalidArgument, l.diagnostics.str());
       cmd.def = *l.value;
-      if (TaskState* t = find_task(task)) t->els.push_back(cmd.el);
-      el_defs_.emplace_back(std::make_pair(task, cmd.el), *cmd.def);
+      // An EL is listed once (issue 12, point 13): a second addEL for a running EL_ID changes nothing.
+      if (el_book_.running(task, cmd.el)) return {};
     } else {
       cmd.kind = ElCommand::Kind::Stop;
-      if (TaskState* t = find_task(task)) t->els.erase(std::remove(t->els.begin(), t->els.end(), cmd.el), t->els.end());
     }
-    emit(cmd.kind == ElCommand::Kind::Start ? EventKind::ElStarted : EventKind::ElStopped, task, action,
-         cmd.def ? cmd.def->exe_filename : r.filename, "EL " + std::to_string(cmd.el));
-    els_->apply(cmd, [](const Status&) {});
+    el_apply(std::move(cmd), {});
     return {};
   }
   return fail(ErrorCode::InvalidArgument, "unknown command (expected addAction, removeAction, restartAction, addTask, removeTask, "

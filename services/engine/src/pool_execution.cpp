@@ -35,13 +35,7 @@ void PoolImpl::start(PoolAction& a) {
     if (config_.focus_bonus != 0)
       emit(EventKind::PriorityChanged, task.id, 0, task.def->name, number(task.priority(config_.focus_bonus)));
   }
-  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
-    remote_->notify({RemoteNotice::Kind::Started, config_.name, task.origin->pool, task.origin->action, a.id, {}});
-  if (a.remote == proto::RemoteKind::Unmonitored || a.remote == proto::RemoteKind::Monitored) {
-    enter_stage(a, Stage::Sending, ActionStatus::Sending);
-    send_remote(a);
-    return;
-  }
+  notify_origin(task, RemoteNotice::Kind::Started, a.id);
   enter_stage(a, Stage::Reserving, ActionStatus::Reserving);
   emit(EventKind::Reserving, task.id, a.id, a.def->name);
   if (a.target.is_self() || a.remote == proto::RemoteKind::Mutual) {
@@ -86,13 +80,23 @@ void PoolImpl::begin_el_start() {
   PoolAction* a = find(exec_->action);
   enter_stage(*a, Stage::ElStart, ActionStatus::ElStart);
   const std::uint64_t gen = exec_->gen;
-  run_interactions(a->def->el_start, *a, exec_->applied_start, [this, gen] {
+  run_interactions(a->def->el_start, *a, exec_->applied_start, [this, gen](Status s) {
     if (!exec_ || exec_->gen != gen) return;
+    if (!s.ok()) {
+      // The listener refused an EL that guards the aPlan (issue 12, point 7): the aPlan must not
+      // run unguarded. The Action is undone and its Task paused with the error.
+      proto::Error e = s.error();
+      e.severity = proto::Severity::Recoverable;
+      e.message = "ELstart of Action '" + find(exec_->action)->def->name + "' refused: " + e.message;
+      handle_error(exec_->action, std::move(e));
+      return;
+    }
     if (exec_->abort_requested) {  // ELstart blocks; an abort takes effect now, as an aPlan abort
-      const bool remove = exec_->remove_after;
+      const bool remove_after = exec_->remove_after;
       const Id id = exec_->action;
-      undo_running(exec_->abort_reason + " (stage ELstart)");
-      if (remove) erase_action(id, EventKind::Removed, "removed");
+      const std::string why = exec_->abort_reason;
+      undo_running(why + " (stage ELstart)");
+      if (remove_after) erase_action(id, EventKind::Removed, why);
       schedule_selection();
       return;
     }
@@ -109,7 +113,7 @@ void PoolImpl::begin_plan() {
   enter_stage(*a, Stage::Plan, ActionStatus::Running);
   emit(EventKind::Started, a->task->id, a->id, a->def->name);
   if (a->remote == proto::RemoteKind::Mutual) {
-    send_remote(*a);  // the "aPlan" holds the resource until the remote Action ends
+    send_mutual(*a);  // the "aPlan" holds the resource until the remote Action ends
     return;
   }
   const std::uint64_t gen = exec_->gen;
@@ -150,16 +154,15 @@ void PoolImpl::begin_el_final() {
   enter_stage(*a, Stage::ElFinal, ActionStatus::ElFinal);
   const std::uint64_t gen = exec_->gen;
   std::vector<ElCommand> applied;  // ELfinal is the Action's effect; it is not undone
-  run_interactions(a->def->el_final, *a, applied, [this, gen] {
+  run_interactions(a->def->el_final, *a, applied, [this, gen](const Status& s) {
     if (!exec_ || exec_->gen != gen) return;
+    if (!s.ok()) record_error(find(exec_->action)->task->id, exec_->action, s.error());  // the effect is there
     complete_running();
   });
 }
 
 void PoolImpl::complete_running() {
-  const Id id = exec_->action;
-  exec_.reset();
-  ++exec_gen_;
+  const Id id = end(End::Completed);
   finish_completed(id);
 }
 
@@ -168,9 +171,8 @@ void PoolImpl::finish_completed(Id id) {
   if (!a) return;
   set_status(*a, ActionStatus::Waiting);  // no longer running; erased below
   TaskState& task = *a->task;
-  if (task.origin && task.origin->kind != proto::RemoteKind::Unmonitored && remote_)
-    remote_->notify({RemoteNotice::Kind::Completed, config_.name, task.origin->pool, task.origin->action, id, {}});
-  // OR alternatives of the same set go with it (thesis §5.6).
+  notify_origin(task, RemoteNotice::Kind::Completed, id);
+  // OR alternatives of the same set go with it (thesis §5.6), the running one by its abort stage.
   std::vector<Id> alternatives;
   if (a->set_gen >= 0) {
     for (const auto& o : actions_)
@@ -179,7 +181,8 @@ void PoolImpl::finish_completed(Id id) {
   const bool task_alive = !task.finished();
   erase_action(id, EventKind::Completed);
   if (task_alive) {
-    for (Id alt : alternatives) erase_action(alt, EventKind::Removed, "alternative of Action " + std::to_string(id) + " completed");
+    for (Id alt : alternatives)
+      if (find(alt)) remove(alt, "alternative of Action " + std::to_string(id) + " completed");
   }
   schedule_selection();
 }
@@ -188,7 +191,7 @@ bool PoolImpl::interrupt_running(const std::string& why, bool remove_after) {
   if (!exec_) return true;
   const Id id = exec_->action;
   switch (exec_->stage) {
-    case Stage::Reserving:  // stop the motion (undo_running cancels the reservation)
+    case Stage::Reserving:  // stop the motion (end() cancels the reservation)
       undo_running(why + " (stage reservation)");
       break;
     case Stage::ElStart:  // blocking: finish it, then treat as an aPlan abort
@@ -196,19 +199,11 @@ bool PoolImpl::interrupt_running(const std::string& why, bool remove_after) {
         undo_running(why + " (stage ELstart)");
         break;
       }
-      [[fallthrough]];
-    case Stage::Sending:
       exec_->abort_requested = true;
       exec_->remove_after = exec_->remove_after || remove_after;
       exec_->abort_reason = why;
       return false;
     case Stage::Plan:  // the aPlan's interruption routine, and ELstart undone
-      if (exec_->run) exec_->run->abort();
-      exec_->run.reset();
-      if (PoolAction* a = find(id); a && a->remote == proto::RemoteKind::Mutual && a->remote_id && remote_) {
-        remote_->remove(a->remote_pool, a->remote_id);
-        a->remote_id = 0;
-      }
       undo_running(why + " (stage aPlan)");
       break;
     case Stage::ElFinal:  // the effect is there: not aborted, ELfinal runs to the end
@@ -218,21 +213,44 @@ bool PoolImpl::interrupt_running(const std::string& why, bool remove_after) {
   return true;
 }
 
-void PoolImpl::undo_running(const std::string& why) {
-  const Id id = exec_->action;
-  std::vector<ElCommand> applied = std::move(exec_->applied_start);
-  if (exec_->reservation) exec_->reservation->cancel();
-  if (exec_->run) exec_->run->abort();
+Id PoolImpl::end(End how) {
+  Execution& x = *exec_;
+  const Id id = x.action;
+  std::vector<ElCommand> applied = std::move(x.applied_start);
+  if (x.reservation) x.reservation->cancel();
+  if (x.run) x.run->abort();
+  PoolAction* a = find(id);
+  if (a && how != End::Completed && a->remote == proto::RemoteKind::Mutual && a->remote_id && remote_)
+    remote_->remove(a->remote_pool, a->remote_id);
+  if (a && a->remote == proto::RemoteKind::Mutual) a->remote_id = 0;
   exec_.reset();
   ++exec_gen_;
-  undo_interactions(applied);
+  if (how != End::Completed) undo_interactions(applied);
+  if (a) set_status(*a, ActionStatus::Waiting);
+  count_zero_time_end();
+  return id;
+}
+
+// Issue 7, point 9: Actions that take no time and need no travel would let a periodic Task loop
+// at one instant forever. After zero_time_budget ends in a row without robot time passing, the
+// next selection waits zero_time_yield seconds (schedule_selection reads zero_time_ends_).
+void PoolImpl::count_zero_time_end() {
+  const double now = loop_.now();
+  if (now == last_end_at_) {
+    ++zero_time_ends_;
+  } else {
+    zero_time_ends_ = 0;
+    last_end_at_ = now;
+  }
+}
+
+void PoolImpl::undo_running(const std::string& why) {
+  const Id id = end(End::Undone);
   PoolAction* a = find(id);
   if (!a) return;
-  set_status(*a, ActionStatus::Waiting);  // back in the pool, unchanged: restarts from its reservation
-  a->remote_id = 0;
+  // back in the pool, unchanged: restarts from its reservation
   emit(EventKind::Interrupted, a->task->id, id, a->def->name, why);
-  if (a->task->origin && a->task->origin->kind != proto::RemoteKind::Unmonitored && remote_)
-    remote_->notify({RemoteNotice::Kind::Interrupted, config_.name, a->task->origin->pool, a->task->origin->action, id, {}});
+  notify_origin(*a->task, RemoteNotice::Kind::Interrupted, id);
 }
 
 void PoolImpl::handle_error(Id id, proto::Error error) {
@@ -240,17 +258,13 @@ void PoolImpl::handle_error(Id id, proto::Error error) {
   if (!a) return;
   const Id task_id = a->task->id;
   record_error(task_id, id, error);
-  if (exec_ && exec_->action == id) {
-    std::vector<ElCommand> applied = std::move(exec_->applied_start);
-    if (exec_->reservation) exec_->reservation->cancel();
-    if (exec_->run) exec_->run->abort();
-    exec_.reset();
-    ++exec_gen_;
-    undo_interactions(applied);
+  if (is_running(id)) {
+    end(End::Undone);
+  } else {  // a remote Action sent from here: take back what is left of it
+    if (a->remote_id && remote_ && a->remote == proto::RemoteKind::Mutual) remote_->remove(a->remote_pool, a->remote_id);
+    a->remote_id = 0;
+    set_status(*a, ActionStatus::Waiting);
   }
-  if (a->remote_id && remote_ && a->remote == proto::RemoteKind::Mutual) remote_->remove(a->remote_pool, a->remote_id);
-  a->remote_id = 0;
-  set_status(*a, ActionStatus::Waiting);
   TaskState& task = *a->task;
   if (error.severity == proto::Severity::Recoverable) {
     // Recoverable: the Task is paused with its error until a user fixes it and resumes.
@@ -264,13 +278,21 @@ void PoolImpl::handle_error(Id id, proto::Error error) {
     ++a->failures;
     emit(EventKind::Failed, task_id, id, a->def->name,
          "failure " + std::to_string(a->failures) + " of " + std::to_string(config_.retry_limit + 1), error);
-    if (a->failures > config_.retry_limit) finish_task(task, TaskStatus::Failed, error);
+    if (a->failures > config_.retry_limit) {
+      // Past its retry limit. An OR alternative that failed leaves the others their chance
+      // (issue 12, point 8): the Task fails only when no alternative of it is left.
+      bool alternative_left = false;
+      if (a->set_gen >= 0)
+        for (const auto& o : actions_)
+          if (o->id != id && o->task == &task && o->set_gen == a->set_gen && o->order == a->order) alternative_left = true;
+      if (alternative_left) {
+        erase_action(id, EventKind::Removed, "failed past its retry limit; its alternatives remain");
+      } else {
+        finish_task(task, TaskStatus::Failed, error);
+      }
+    }
   }
   schedule_selection();
-}
-
-void PoolImpl::fail_running(proto::Error error) {
-  if (exec_) handle_error(exec_->action, std::move(error));
 }
 
 }  // namespace actionpool::engine::detail

@@ -9,6 +9,8 @@
 //   el_response.cpp   EL responses (SPEC §1.5)
 #include <cstdint>
 #include <cstdio>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "actionpool/engine/action_pool.hpp"
+#include "el_book.hpp"
 
 namespace actionpool::engine::detail {
 
@@ -87,6 +90,7 @@ class PoolImpl {
   // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
   void select_now();
   static std::string definition_key(const proto::Action& action);
+  static proto::Status check(const PoolConfig& config);
   bool is_me(const std::string& pool) const;  // its name or one of its aliases
 
   // ---- internals ----
@@ -107,31 +111,50 @@ class PoolImpl {
     std::optional<double> own_priority;
     ActionStatus status = ActionStatus::Waiting;
     bool no_estimate = false;
+    bool direct = false;                 // sent when its set opens, never a candidate
+    bool unreachable_noted = false;      // its "waits for object" error is in errors_
     std::uint32_t terms_index = 0;       // its row in terms_ ...
     std::uint64_t terms_selection = 0;   // ... if it was a candidate of selection number this
   };
   struct Execution;
-  enum class Stage { Reserving, ElStart, Plan, ElFinal, Sending };
+  enum class Stage { Reserving, ElStart, Plan, ElFinal };
 
-  // tasks and tPlan
+  // tasks and tPlan (action_pool.cpp)
   proto::Result<Id> create_task(std::shared_ptr<proto::Task> def, const TaskStart& start, bool placeholder);
   void add_next_sets(TaskState& task);
   void after_action_gone(TaskState& task);
   void finish_task(TaskState& task, TaskStatus status, std::optional<proto::Error> error = {});
+  void forget_finished(Id task);  // keep the last finished_tasks_kept finished Tasks
   proto::Result<Id> insert_action(TaskState& task, std::shared_ptr<const proto::Action> def,
                            const proto::TaskEntry* entry, int set_gen, std::optional<double> priority);
+  // Takes an Action out of the pool. Never the running one: remove() goes through its abort stage.
   void erase_action(Id action, EventKind why, const std::string& detail = {});
+  // Removes an Action now, the running one by its abort stage (it may finish its stage first).
+  void remove(Id action, const std::string& why);
   PoolAction* find(Id action);
   const PoolAction* find(Id action) const;
   TaskState* find_task(Id task);
+  bool is_running(Id action) const;
   double effective_priority(const PoolAction& a, double now) const;
   double effective_priority(const Hot& h, double now) const;
   void set_status(PoolAction& a, ActionStatus status);
   DefStats& def_stats(const proto::Action& def);
+  // Bad numbers (issue 12, point 10): refused before anything changes.
+  static std::string config_problems(PoolConfig& config, bool fix);
+  static proto::Status check_priority(double p, const std::string& what);
+  static proto::Status check_action(const proto::Action& def);
+  proto::Status check_task(const proto::Task& task, const TaskStart& start) const;
 
-  // selection and execution
+  // selection (pool_selection.cpp)
   void schedule_selection();
   void select();
+  // The wind-down terms of eq. 5.1 (see ACTION_POOL.md): the running Action's t_p becomes its
+  // remaining expected time; every other candidate pays the running Action's full expected time.
+  void wind_down(double now, double& running_t_p_left, double& t_w, double& v_w) const;
+  void note_unreachable(const Hot& h, bool reachable);
+  void clear_unreachable(Id action);
+
+  // execution (pool_execution.cpp)
   void start(PoolAction& a);
   void enter_stage(PoolAction& a, Stage stage, ActionStatus status);
   void begin_el_start();
@@ -144,16 +167,32 @@ class PoolImpl {
   // finishes first (then the pool continues by itself).
   bool interrupt_running(const std::string& why, bool remove_after);
   void undo_running(const std::string& why);
-  void fail_running(proto::Error error);
+  // The one end of an execution: the reservation is cancelled, the aPlan aborted, a mutual
+  // Action's remote one taken back, the generation bumped (late callbacks are ignored) and, unless
+  // it completed, its ELstart interactions undone. The Action is Waiting afterwards.
+  enum class End { Completed, Undone };
+  Id end(End how);
+  void handle_error(Id action, proto::Error error);
+  void count_zero_time_end();
+
+  // Event Listeners (el_book.cpp): every start and stop goes through the book
+  void el_apply(ElCommand c, const std::string& note, ElDone done = {});
   void run_interactions(const std::vector<proto::ElInteraction>& list, const PoolAction& a,
-                        std::vector<ElCommand>& applied, std::function<void()> all_done);
+                        std::vector<ElCommand>& applied, std::function<void(proto::Status)> all_done);
   void undo_interactions(const std::vector<ElCommand>& applied);
   void stop_task_els(TaskState& task);
-  void send_remote(PoolAction& a);
+
+  // remote Actions (pool_remote.cpp)
+  static bool sent_directly(const PoolAction& a);  // unmonitored / monitored: sent when their set opens
+  void dispatch_sends();
+  void send_direct(PoolAction& a);
+  RemoteRequest make_request(const PoolAction& a) const;
+  void send_mutual(PoolAction& a);
+  void take_back(PoolAction& a, const std::string& why);  // a monitored Action of a paused Task
+  void notify_origin(TaskState& task, RemoteNotice::Kind kind, Id action, std::optional<proto::Error> error = {});
 
   // errors and events
   void record_error(Id task, Id action, proto::Error error);
-  void handle_error(Id action, proto::Error error);
   void emit(EventKind kind, Id task, Id action, std::string name, std::string detail = {},
             std::optional<proto::Error> error = {});
   std::optional<proto::Action> load_action_file(const std::string& filename, proto::Error& err) const;
@@ -184,7 +223,12 @@ class PoolImpl {
   hal::EventLoop::TimerId selection_timer_ = 0;
   std::mt19937_64 rng_;
   std::vector<ErrorRecord> errors_;
-  std::vector<std::pair<std::pair<Id, int>, proto::ElDef>> el_defs_;  // running ELs by (task, EL_ID)
+  ElBook el_book_;                    // running ELs by (Task, EL_ID)
+  std::deque<Id> finished_;           // finished Tasks still kept, oldest first
+  int zero_time_ends_ = 0;            // Action ends in a row without robot time passing
+  double last_end_at_ = -1;
+  bool recheck_scheduled_ = false;    // a re-selection for unreachable targets is due
+  hal::EventLoop::TimerId recheck_timer_ = 0;
   // selection buffers, reused: no per-Action allocation while selecting
   std::vector<std::uint32_t> cand_;       // rows of hot_ that are candidates
   std::vector<const hal::Target*> cand_targets_;
@@ -219,7 +263,7 @@ struct PoolImpl::TaskState {
   int live = 0;          // all Actions of the Task in the pool
   int cycles = 0;
   bool added_this_cycle = false;
-  std::vector<int> els;  // EL_IDs of its running ELs
+  int holding = 0;       // placeholders added to it: it does not pass its next wall (SPEC §1.4)
   std::optional<RemoteOrigin> origin;  // a remote Action received from another pool
 
   double priority(double focus_bonus) const { return base_priority + (focused ? focus_bonus : 0.0); }
@@ -244,6 +288,7 @@ struct PoolImpl::PoolAction {
   proto::RemoteKind remote = proto::RemoteKind::None;
   std::string remote_pool;
   Id remote_id = 0;
+  bool holds = false;               // an added placeholder: holds its Task at the next wall
 };
 
 struct PoolImpl::Execution {
@@ -261,7 +306,7 @@ struct PoolImpl::Execution {
   double paused_at = -1;
   bool plan_deferred = false;     // ELstart ended while the pool was paused
   std::vector<ElCommand> applied_start;
-  bool abort_requested = false;   // stage must finish first (ELstart, sending)
+  bool abort_requested = false;   // stage must finish first (ELstart)
   bool remove_after = false;
   std::string abort_reason;
 };

@@ -16,12 +16,11 @@ using proto::Status;
 
 // ---- remote Actions (SPEC §1.4) ---------------------------------------------------------------
 
-void PoolImpl::send_remote(PoolAction& a) {
-  if (!remote_) {
-    fail_running(make_error(ErrorCode::Unavailable, "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
-                            "pool " + config_.name));
-    return;
-  }
+bool PoolImpl::sent_directly(const PoolAction& a) {
+  return a.remote == proto::RemoteKind::Unmonitored || a.remote == proto::RemoteKind::Monitored;
+}
+
+RemoteRequest PoolImpl::make_request(const PoolAction& a) const {
   RemoteRequest req;
   req.from_pool = config_.name;
   req.to_pool = a.remote_pool;
@@ -34,18 +33,53 @@ void PoolImpl::send_remote(PoolAction& a) {
   if (req.action.pool && *req.action.pool == a.remote_pool) req.action.pool.reset();
   req.priority = a.own_priority ? *a.own_priority : a.task->priority(config_.focus_bonus);
   req.parameters = a.params;
-  const std::uint64_t gen = exec_->gen;
+  return req;
+}
+
+void PoolImpl::notify_origin(TaskState& task, RemoteNotice::Kind kind, Id action, std::optional<proto::Error> error) {
+  if (!task.origin || task.origin->kind == proto::RemoteKind::Unmonitored || !remote_) return;
+  remote_->notify({kind, config_.name, task.origin->pool, task.origin->action, action, std::move(error)});
+  // After its end the origin hears nothing more of it.
+  if (kind == RemoteNotice::Kind::Completed || kind == RemoteNotice::Kind::Failed || kind == RemoteNotice::Kind::Removed)
+    task.origin->kind = proto::RemoteKind::Unmonitored;
+}
+
+// Unmonitored and monitored Actions of unpaused Tasks go out as soon as they are in the pool (their
+// set opened, or they were added on their own), and again after a retry or a resume.
+void PoolImpl::dispatch_sends() {
+  if (paused_) return;
+  std::vector<Id> ids;
+  for (const Hot& h : hot_)
+    if (h.direct && h.status == ActionStatus::Waiting && !h.task->paused) ids.push_back(h.id);
+  for (Id id : ids) {
+    PoolAction* a = find(id);  // an earlier send's error may have removed it
+    if (a && a->status == ActionStatus::Waiting && !a->task->paused && !a->task->finished()) send_direct(*a);
+  }
+}
+
+void PoolImpl::send_direct(PoolAction& a) {
+  if (!remote_) {
+    handle_error(a.id, make_error(ErrorCode::Unavailable,
+                                  "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
+                                  "pool " + config_.name));
+    return;
+  }
+  TaskState& task = *a.task;
+  if (!task.focused) {  // sending is starting it (thesis §5.2 focus)
+    task.focused = true;
+    if (config_.focus_bonus != 0)
+      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, number(task.priority(config_.focus_bonus)));
+  }
+  set_status(a, ActionStatus::Sending);
   const Id id = a.id;
+  const proto::RemoteKind kind = a.remote;
+  const std::string pool = a.remote_pool;
   std::weak_ptr<bool> alive = alive_;
-  remote_->send(req, [this, gen, id, alive](Result<Id> r) {
+  remote_->send(make_request(a), [this, id, kind, pool, alive](Result<Id> r) {
     if (auto l = alive.lock(); !l || !*l) return;
     PoolAction* sa = find(id);
-    const bool current = exec_ && exec_->gen == gen && exec_->action == id;
-    if (!sa || !current) {  // interrupted or removed meanwhile: take the remote one back
-      if (r.ok() && remote_ && (!sa || sa->remote != proto::RemoteKind::Unmonitored)) {
-        std::string pool = sa ? sa->remote_pool : std::string();
-        if (!pool.empty()) remote_->remove(pool, r.value());
-      }
+    if (!sa || sa->status != ActionStatus::Sending) {  // removed meanwhile: take a monitored one back
+      if (r.ok() && remote_ && kind == proto::RemoteKind::Monitored) remote_->remove(pool, r.value());
       return;
     }
     if (!r.ok()) {
@@ -53,31 +87,66 @@ void PoolImpl::send_remote(PoolAction& a) {
       return;
     }
     sa->remote_id = r.value();
-    emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name,
-         "to pool " + sa->remote_pool + " as Action " + std::to_string(sa->remote_id));
-    if (sa->remote == proto::RemoteKind::Mutual) return;  // stays running until the remote one ends
-    if (exec_->abort_requested) {
-      const bool remove = exec_->remove_after;
-      const std::string why = exec_->abort_reason;
-      if (sa->remote == proto::RemoteKind::Monitored) remote_->remove(sa->remote_pool, sa->remote_id);
-      undo_running(why + " (stage sending)");
-      if (remove) erase_action(id, EventKind::Removed, why);
-      schedule_selection();
+    emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name, "to pool " + pool + " as Action " + std::to_string(sa->remote_id));
+    if (kind == proto::RemoteKind::Unmonitored) {
+      // Sent and forgotten: an accepted send is done, even if its Task was paused meanwhile (issue
+      // 12, point 2); it is never sent again.
+      finish_completed(id);
       return;
     }
-    if (sa->remote == proto::RemoteKind::Unmonitored) {  // sent and forgotten: done here
-      complete_running();
+    if (sa->task->paused) {  // paused while being sent: taken back, sent again on resume
+      take_back(*sa, "task paused");
       return;
     }
-    // Monitored: a placeholder stays until the remote Action completes; the resource is free.
+    // Monitored: a placeholder stays until the remote Action completes; it holds the wall but does
+    // not compete for this resource.
     set_status(*sa, ActionStatus::RemotePending);
-    exec_.reset();
-    ++exec_gen_;
-    schedule_selection();
+  });
+}
+
+// A monitored Action of a Task that is paused: aborted in the other pool (removed there, so its
+// interruption routine runs) and sent again when the Task resumes (issue 12, point 4).
+void PoolImpl::take_back(PoolAction& a, const std::string& why) {
+  if (a.remote_id && remote_) remote_->remove(a.remote_pool, a.remote_id);
+  a.remote_id = 0;
+  set_status(a, ActionStatus::Waiting);
+  emit(EventKind::Interrupted, a.task->id, a.id, a.def->name, why + " (aborted in pool " + a.remote_pool + ")");
+}
+
+// A mutual original sends its remote Action once it holds this resource; it stays running until
+// the remote one ends.
+void PoolImpl::send_mutual(PoolAction& a) {
+  if (!remote_) {
+    handle_error(a.id, make_error(ErrorCode::Unavailable,
+                                  "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
+                                  "pool " + config_.name));
+    return;
+  }
+  const std::uint64_t gen = exec_->gen;
+  const Id id = a.id;
+  const std::string pool = a.remote_pool;
+  std::weak_ptr<bool> alive = alive_;
+  remote_->send(make_request(a), [this, gen, id, pool, alive](Result<Id> r) {
+    if (auto l = alive.lock(); !l || !*l) return;
+    PoolAction* sa = find(id);
+    const bool current = exec_ && exec_->gen == gen && exec_->action == id;
+    if (!sa || !current) {  // interrupted or removed meanwhile: take the remote one back
+      if (r.ok() && remote_) remote_->remove(pool, r.value());
+      return;
+    }
+    if (!r.ok()) {
+      handle_error(id, r.error());
+      return;
+    }
+    sa->remote_id = r.value();
+    emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name, "to pool " + pool + " as Action " + std::to_string(sa->remote_id));
   });
 }
 
 Result<Id> PoolImpl::accept_remote(const RemoteRequest& req) {
+  if (auto s = check_priority(req.priority, "remote Action '" + req.action.name + "' from pool " + req.from_pool); !s.ok())
+    return s.error();
+  if (auto s = check_action(req.action); !s.ok()) return s.error();
   auto def = std::make_shared<proto::Task>();
   def->name = req.action.name;
   def->priority = req.priority;
@@ -90,7 +159,10 @@ Result<Id> PoolImpl::accept_remote(const RemoteRequest& req) {
   auto r = insert_action(*task, std::make_shared<const proto::Action>(req.action), nullptr, -1, std::nullopt);
   // A link of a mutual chain stays mutual: it holds this resource too until the next one ends.
   if (r.ok() && req.kind == proto::RemoteKind::Mutual)
-    if (PoolAction* a = find(r.value()); a && a->remote != proto::RemoteKind::None) a->remote = proto::RemoteKind::Mutual;
+    if (PoolAction* a = find(r.value()); a && a->remote != proto::RemoteKind::None) {
+      a->remote = proto::RemoteKind::Mutual;
+      hot_[index_.at(a->id)].direct = false;  // selected and held here like any mutual original
+    }
   return r;
 }
 
@@ -102,17 +174,21 @@ void PoolImpl::remote_remove(Id id) {
 }
 
 void PoolImpl::remote_notice(const RemoteNotice& n) {
+  // A notice counts only for an outstanding remote Action of this pool, from the pool it was sent
+  // to, about the Action it runs there (issue 12, point 11); anything else is stale or forged.
   PoolAction* a = find(n.origin_action);
-  if (!a || a->remote_id != n.remote_action) return;  // stale: that send was taken back
-  const bool running = exec_ && exec_->action == a->id;
+  if (!a || a->remote == proto::RemoteKind::None || n.remote_action == 0 || a->remote_id != n.remote_action ||
+      a->remote_pool != n.from_pool || (!n.to_pool.empty() && !is_me(n.to_pool)))
+    return;
+  const bool running = is_running(a->id);
   switch (n.kind) {
     case RemoteNotice::Kind::Started:
       return;
     case RemoteNotice::Kind::Completed:
       emit(EventKind::RemoteDone, a->task->id, a->id, a->def->name, "completed in pool " + n.from_pool);
-      if (running && exec_->stage == Stage::Plan) {
+      if (a->remote == proto::RemoteKind::Mutual && running && exec_->stage == Stage::Plan) {
         plan_done({});  // mutual: the original's aPlan ends with the remote one
-      } else if (a->status == ActionStatus::RemotePending) {
+      } else if (a->remote == proto::RemoteKind::Monitored && a->status == ActionStatus::RemotePending) {
         a->remote_id = 0;
         finish_completed(a->id);  // counts as completed in its set; OR alternatives go
       }
@@ -126,19 +202,13 @@ void PoolImpl::remote_notice(const RemoteNotice& n) {
     case RemoteNotice::Kind::Interrupted:
       // Monitored: treated like any Action there. Mutual: the original is restarted.
       if (running && a->remote == proto::RemoteKind::Mutual && exec_->stage == Stage::Plan) {
-        remote_->remove(a->remote_pool, a->remote_id);
-        a->remote_id = 0;
-        undo_running("remote Action interrupted in pool " + n.from_pool);
+        undo_running("remote Action interrupted in pool " + n.from_pool);  // end() takes the remote one back
         schedule_selection();
       }
       return;
     case RemoteNotice::Kind::Removed:
       a->remote_id = 0;
-      if (running) {
-        interrupt_running("remote Action removed in pool " + n.from_pool, true);
-      } else {
-        erase_action(a->id, EventKind::Removed, "remote Action removed in pool " + n.from_pool);
-      }
+      remove(a->id, "remote Action removed in pool " + n.from_pool);
       schedule_selection();
       return;
   }

@@ -20,11 +20,18 @@ void PoolImpl::schedule_selection() {
   if (selection_scheduled_) return;
   selection_scheduled_ = true;
   std::weak_ptr<bool> alive = alive_;
-  selection_timer_ = loop_.post([this, alive] {
+  auto run = [this, alive] {
     if (auto a = alive.lock(); !a || !*a) return;
     selection_scheduled_ = false;
     select();
-  });
+  };
+  // The zero-time guard (issue 7, point 9; count_zero_time_end): let robot time move.
+  if (zero_time_ends_ >= config_.zero_time_budget) {
+    zero_time_ends_ = 0;
+    selection_timer_ = loop_.call_after(config_.zero_time_yield, std::move(run));
+    return;
+  }
+  selection_timer_ = loop_.post(std::move(run));
 }
 
 void PoolImpl::select_now() {
@@ -37,10 +44,11 @@ void PoolImpl::select_now() {
 
 void PoolImpl::select() {
   if (paused_) return;  // resume() selects again
+  // Unmonitored and monitored remote Actions go to their pools without waiting to be selected
+  // (issue 12, point 5): a set's Actions on different resources run in parallel.
+  dispatch_sends();
   // Stages that must finish first; the pool selects again when they do.
-  if (exec_ && (exec_->stage == Stage::ElFinal || exec_->stage == Stage::Sending || exec_->abort_requested ||
-                exec_->plan_deferred))
-    return;
+  if (exec_ && (exec_->stage == Stage::ElFinal || exec_->abort_requested || exec_->plan_deferred)) return;
   const double now = loop_.now();
   const Id running_id = exec_ ? exec_->action : 0;
   cand_.clear();
@@ -51,7 +59,7 @@ void PoolImpl::select() {
   for (std::size_t i = 0; i < hot_.size(); ++i) {
     const Hot& h = hot_[i];
     const bool running = h.id == running_id;
-    if (!running && h.status != ActionStatus::Waiting) continue;
+    if (!running && (h.status != ActionStatus::Waiting || h.direct)) continue;
     if (h.task->paused) continue;
     cand_.push_back(static_cast<std::uint32_t>(i));
     // The running Action needs no more context switch once reserved.
@@ -67,21 +75,9 @@ void PoolImpl::select() {
   if (!cand_targets_.empty()) resource_.estimate_batch(resource_.state(), cand_targets_, estimates_);
 
   const double tave = t_ave();
-  // Wind-down of the running Action: its remaining expected time (thesis §5.2 future work);
-  // the static per-pool value when it has no expected time at all.
-  double t_w = 0, v_w = 0;
-  if (exec_) {
-    const double expected = exec_->expected_tr + exec_->t_p;
-    if (expected > 0) {
-      double paused = exec_->paused_total;
-      if (exec_->paused_at >= 0) paused += now - exec_->paused_at;
-      t_w = std::max(0.0, expected - (now - exec_->started_at - paused));
-      v_w = exec_->v_p + (exec_->stage == Stage::Reserving ? exec_->expected_vr : 0.0);
-    } else {
-      t_w = config_.static_wind_down;
-      v_w = config_.static_wind_down_var;
-    }
-  }
+  double running_t_p = 0, t_w = 0, v_w = 0;
+  wind_down(now, running_t_p, t_w, v_w);
+  bool unreachable = false;
   terms_.resize(cand_.size());
   const bool exploratory = config_.policy == SelectionPolicy::Exploratory;
   constexpr std::size_t kNoBest = std::numeric_limits<std::size_t>::max();
@@ -106,6 +102,8 @@ void PoolImpl::select() {
     }
     T.t_ave = tave;
     if (T.running) {
+      T.t_p = running_t_p;  // what is left of its aPlan (wind_down)
+      T.v_p = exec_->v_p;
       T.t_w = T.v_w = 0;
       T.t = T.t_p + T.t_r + std::sqrt(T.v_p + T.v_r);                          // thesis eq. 5.1
     } else {
@@ -118,7 +116,11 @@ void PoolImpl::select() {
                           : T.lambda;
     a.terms_selection = selection_count_;
     a.terms_index = static_cast<std::uint32_t>(k);
-    if (!T.reachable) continue;
+    if (a.target->object_id && T.reachable == a.unreachable_noted) note_unreachable(a, T.reachable);
+    if (!T.reachable) {
+      unreachable = true;
+      continue;
+    }
     if (best == kNoBest) {
       best = k;
       continue;
@@ -130,6 +132,15 @@ void PoolImpl::select() {
       const Hot& b = hot_[cand_[best]];
       if (a.added_at < b.added_at || (a.added_at == b.added_at && a.id < b.id)) best = k;
     }
+  }
+  if (unreachable && !recheck_scheduled_) {  // look again later: the object may appear
+    recheck_scheduled_ = true;
+    std::weak_ptr<bool> alive = alive_;
+    recheck_timer_ = loop_.call_after(config_.recheck_interval, [this, alive] {
+      if (auto l = alive.lock(); !l || !*l) return;
+      recheck_scheduled_ = false;
+      schedule_selection();
+    });
   }
   if (best == kNoBest) return;  // nothing reachable
   if (config_.policy == SelectionPolicy::Roulette) {
@@ -164,6 +175,62 @@ void PoolImpl::select() {
   if (chosen == running_id) return;
   if (exec_ && !interrupt_running("preempted by Action " + std::to_string(chosen), false)) return;
   if (PoolAction* a = find(chosen); a && a->status == ActionStatus::Waiting && !paused_) start(*a);
+}
+
+// Wind-down (eq. 5.1's t_w, v_w; issue 12, point 6; ACTION_POOL.md). The running Action is scored
+// by what is left of it: its current reservation estimate (0 once reserved) plus the remaining
+// expected aPlan time (t_p less the aPlan's elapsed time, paused time not counted). Every other
+// candidate pays the cost of stopping it: an interrupted Action restarts from its reservation, so
+// all of its expected time (t_r at its start + t_p) is spent again. That cost does not shrink as
+// the running Action progresses while its own t does, so its value never falls relative to a
+// waiting Action: a newcomer that lost at arrival does not win later unless something changed.
+// With no expected time at all (no prior, nothing learned) the static per-pool value is used.
+void PoolImpl::wind_down(double now, double& running_t_p_left, double& t_w, double& v_w) const {
+  running_t_p_left = t_w = v_w = 0;
+  if (!exec_) return;
+  running_t_p_left = exec_->t_p;
+  if (exec_->stage == Stage::Plan || exec_->stage == Stage::ElFinal) {
+    double paused = exec_->stage_paused_total;
+    if (exec_->paused_at >= 0) paused += now - exec_->paused_at;
+    const double elapsed = exec_->stage == Stage::ElFinal ? exec_->t_p : now - exec_->stage_started_at - paused;
+    running_t_p_left = std::max(0.0, exec_->t_p - elapsed);
+  }
+  const double expected = exec_->expected_tr + exec_->t_p;
+  if (expected > 0) {
+    t_w = expected;
+    v_w = exec_->v_p + exec_->expected_vr;
+  } else {
+    t_w = config_.static_wind_down;
+    v_w = config_.static_wind_down_var;
+  }
+}
+
+// Issue 12, point 9: an Action whose target object the resource cannot find says so in errors()
+// (recoverable, naming the object), once; the record goes when the object is found again.
+void PoolImpl::note_unreachable(const Hot& h, bool reachable) {
+  Hot& row = hot_[index_.at(h.id)];
+  if (reachable) {
+    clear_unreachable(h.id);
+    return;
+  }
+  row.unreachable_noted = true;
+  const PoolAction* a = find(h.id);
+  record_error(h.task->id, h.id,
+               proto::Error{"Action '" + a->def->name + "' waits for world-model object " + std::to_string(*h.target->object_id) +
+                                ": the resource cannot find or reach it",
+                            proto::Severity::Recoverable, "pool " + config_.name, ErrorCode::NotFound});
+}
+
+void PoolImpl::clear_unreachable(Id action) {
+  auto it = index_.find(action);
+  if (it != index_.end()) {
+    if (!hot_[it->second].unreachable_noted) return;
+    hot_[it->second].unreachable_noted = false;
+  }
+  std::erase_if(errors_, [&](const ErrorRecord& r) {
+    return r.action == action && r.error.severity == proto::Severity::Recoverable &&
+           r.error.message.find("waits for world-model object") != std::string::npos;
+  });
 }
 
 }  // namespace actionpool::engine::detail

@@ -66,7 +66,8 @@ TEST_CASE("the wind-down term keeps a running Action when the newcomer is only s
     if (T.action == run) R = T;
     if (T.action == next) N = T;
   }
-  CHECK(N.t_w == doctest::Approx(1.9));  // remaining expected time of "running"
+  CHECK(N.t_w == doctest::Approx(2.0));  // stopping "running" costs all of its expected time again
+  CHECK(R.t_p == doctest::Approx(1.9));  // "running" is scored by what is left of it
   CHECK(R.lambda > N.lambda);
   // Without the wind-down term the newcomer would have won:
   const double without = N.p + std::exp(-(N.t_p + N.t_r + std::sqrt(N.v_p + N.v_r)) / N.t_ave);

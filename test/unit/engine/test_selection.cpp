@@ -47,11 +47,13 @@ TEST_CASE("eq. 5.1: the running Action has t_r = 0 once reserved; the others pay
   CHECK(by[a].running);
   CHECK(by[a].t_r == 0.0);
   CHECK(by[a].t_w == 0.0);
-  CHECK(by[a].t == doctest::Approx(10.0));
-  // remaining expected time of A: t_r at start (1) + t_p (10) − elapsed (2) = 9
-  CHECK(by[b].t_w == doctest::Approx(9.0));
+  // A is scored by what is left of it: t_p (10) − 1 s of its aPlan = 9
+  CHECK(by[a].t_p == doctest::Approx(9.0));
+  CHECK(by[a].t == doctest::Approx(9.0));
+  // the others pay the cost of stopping A: all of its expected time, t_r at start (1) + t_p (10)
+  CHECK(by[b].t_w == doctest::Approx(11.0));
   CHECK(by[b].t_r == doctest::Approx(std::sqrt(1.0 + 4.0)));
-  CHECK(by[b].t == doctest::Approx(1.0 + std::sqrt(5.0) + 9.0 + std::sqrt(0.0 + 0.01 * 5.0 + 0.0)));
+  CHECK(by[b].t == doctest::Approx(1.0 + std::sqrt(5.0) + 11.0 + std::sqrt(0.0 + 0.01 * 5.0 + 0.01 * 1.0)));
   CHECK(sel->chosen->action == a);
 }
 

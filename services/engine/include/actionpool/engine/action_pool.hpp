@@ -45,6 +45,16 @@ struct PoolConfig {
   // Remote kind of an entry with a foreign `pool=` but no `remote=`.
   proto::RemoteKind default_remote = proto::RemoteKind::Monitored;
   std::optional<proto::Library> library;  // resolves Task/Action/EL file names
+  // Finished (completed, failed, removed) Tasks kept for queries, newest first; older ones are
+  // forgotten (history belongs to the execution log).
+  std::size_t finished_tasks_kept = 100;
+  // While an Action waits for a target it cannot reach (an unknown world-model object), selection
+  // runs again every recheck_interval seconds of robot time, so it moves once the object appears.
+  double recheck_interval = 1.0;
+  // Zero-time guard (issue 7): after zero_time_budget Action ends in a row without robot time
+  // passing, the next selection waits zero_time_yield seconds, so the clock and other work move.
+  int zero_time_budget = 1000;
+  double zero_time_yield = 1e-3;
 };
 
 // How a Task is started (SPEC §1.6): priority override, parameters and targets for this instance.
@@ -170,6 +180,9 @@ class ActionPool {
   // Run one selection now (normally scheduled on the loop after each change). For benchmarks.
   void select_now();
   static std::string definition_key(const proto::Action& action);
+  // Whether a configuration is usable: finite numbers in range. The constructor records a config
+  // that fails it in errors() and uses the defaults for the fields it names.
+  static proto::Status check(const PoolConfig& config);
   bool is_me(const std::string& pool) const;  // its name or one of its aliases
 
  private:
