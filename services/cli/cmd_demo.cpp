@@ -1,5 +1,6 @@
 // actionpool demo : the embedded Action pool demo (demo/demo.hpp) with the aPlan interpreter.
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -84,8 +85,8 @@ int run(std::span<const std::string> args, std::ostream& out, std::ostream& err)
       const std::string& v = args[++i];
       double t = 0;
       auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), t);
-      if (ec != std::errc() || p != v.data() + v.size() || t <= 0) {
-        err << "actionpool demo: --until needs a positive number of seconds, not '" << v << "'\n\n" << kUsage;
+      if (ec != std::errc() || p != v.data() + v.size() || !std::isfinite(t) || t <= 0) {
+        err << "actionpool demo: --until needs a finite positive number of seconds, not '" << v << "'\n\n" << kUsage;
         return cli::kExitUsage;
       }
       o.until = t;

@@ -1,6 +1,7 @@
 // The embedded demo and its event lines (demo/demo.hpp).
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <sstream>
 
 #include "actionpool/demo/demo.hpp"
@@ -62,4 +63,16 @@ TEST_CASE("the demo runs the shipped Tasks to the end") {
   std::ostringstream out2, err2;
   CHECK(demo::run_demo(bad, out2, err2) == 1);
   CHECK(err2.str().find("patrol") != std::string::npos);
+}
+
+TEST_CASE("the demo refuses a non-finite simulated time (issue 7, point 9)") {
+  for (double t : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    demo::DemoOptions o;
+    o.repo_root = ACTIONPOOL_SOURCE_DIR;
+    o.until = t;
+    std::ostringstream out, err;
+    CHECK(demo::run_demo(o, out, err) == 1);
+    CHECK(err.str().find("until") != std::string::npos);
+    CHECK(out.str().empty());
+  }
 }

@@ -1,5 +1,6 @@
 #include "actionpool/demo/demo.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "actionpool/demo/kinematic_resource.hpp"
@@ -103,6 +104,14 @@ std::string format_event(const PoolEvent& e) {
 }
 
 int run_demo(const DemoOptions& o, std::ostream& out, std::ostream& err) {
+  // Simulated times must be finite: run_until(inf) never returns, run_until(NaN) runs nothing.
+  for (auto [name, t] : {std::pair<const char*, double>{"until", o.until}, {"fetch_drink_at", o.fetch_drink_at},
+                         {"check_stove_at", o.check_stove_at}}) {
+    if (!std::isfinite(t) || t < 0) {
+      err << "demo: " << name << " must be a finite number of seconds >= 0, not " << t << "\n";
+      return 1;
+    }
+  }
   hal::VirtualLoop loop;
   KinematicResource base(loop, KinematicConfig{"base", {0, 0, 0}, 1.0, 1.0, 0.1});
   std::unique_ptr<PlanRunner> runner = o.make_runner ? o.make_runner(loop) : nullptr;
