@@ -38,6 +38,13 @@ std::optional<std::int64_t> to_int(std::string_view s) {
   if (ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
   return v;
 }
+// A double that is a whole number an int64 can hold; nullopt for 2.5, 1e30, inf and NaN (never
+// rounded, never wrapped). -2^63 is exact in a double; 2^63 is the first double out of range.
+std::optional<std::int64_t> whole(double d) {
+  constexpr double two63 = 9223372036854775808.0;
+  if (!std::isfinite(d) || d != std::trunc(d) || d < -two63 || d >= two63) return std::nullopt;
+  return static_cast<std::int64_t>(d);
+}
 }  // namespace
 
 std::optional<ValueType> parse_value_type(std::string_view text) {
@@ -74,10 +81,10 @@ ValueType Value::type() const {
 
 std::optional<std::int64_t> Value::as_int() const {
   if (auto i = std::get_if<std::int64_t>(&v_)) return *i;
-  if (auto d = std::get_if<double>(&v_)) return static_cast<std::int64_t>(std::llround(*d));
+  if (auto d = std::get_if<double>(&v_)) return whole(*d);
   if (auto s = std::get_if<std::string>(&v_)) {
     if (auto i = to_int(*s)) return i;
-    if (auto d = to_double(*s)) return static_cast<std::int64_t>(std::llround(*d));
+    if (auto d = to_double(*s)) return whole(*d);
   }
   return std::nullopt;
 }

@@ -57,9 +57,8 @@ class Execution final : public std::enable_shared_from_this<Execution> {
     top.node = top.plan->start;
     for (const auto& v : top.plan->variables) top.vars[v.name] = v.initial;
     for (const auto& [name, value] : params) {
-      auto decl = std::find_if(top.plan->variables.begin(), top.plan->variables.end(),
-                               [&](const auto& d) { return d.name == name; });
-      const auto type = decl == top.plan->variables.end() ? proto::ValueType::Unknown : decl->type;
+      const auto* decl = top.plan->variable(name);
+      const auto type = decl ? decl->type : proto::ValueType::Unknown;
       auto v = detail::convert(value, type);
       if (!v) {
         end_later({proto::Error{"parameter " + name + ": " + describe(value) + " is not " + a_type(type),
@@ -141,7 +140,12 @@ class Execution final : public std::enable_shared_from_this<Execution> {
   bool announced_ = false;  // the observer has been told about the current node
   bool in_call_ = false;    // inside a uTask hook
   bool woken_ = false;      // wake() was called from inside the current hook
-  int busy_steps_ = 0;      // consecutive steps of the current uTask that asked for "next turn"
+  // Work done without robot time moving: node entries and "next turn" steps, counted across
+  // uTask starts and pump calls since the clock last moved. Past max_transitions_ the run yields
+  // for yield_delay_, so a zero-time loop (a Sleep(0) body, a uTask done on the next turn) cannot
+  // freeze a VirtualLoop's clock.
+  int spin_ = 0;
+  double spin_time_ = 0;
   std::optional<hal::EventLoop::TimerId> continuation_;
   std::optional<hal::EventLoop::TimerId> utask_timer_;
   std::optional<PlanResult> pending_;
@@ -268,16 +272,12 @@ class Execution final : public std::enable_shared_from_this<Execution> {
           return false;
         }
         if (state_ != State::Running) return false;
-        if (woken || step.wake_at > loop_.now()) {
-          busy_steps_ = 0;
-          arm_utask_timer(woken ? loop_.now() : step.wake_at);
-        } else if (++busy_steps_ < max_transitions_) {
-          arm_utask_timer(loop_.now());  // "next turn"
-        } else {
-          // A uTask polling without letting time pass would freeze a VirtualLoop's clock.
-          busy_steps_ = 0;
-          arm_utask_timer(loop_.now() + yield_delay_);
-        }
+        if (step.wake_at > loop_.now() && !woken)
+          arm_utask_timer(step.wake_at);
+        else if (spend())
+          arm_utask_timer(loop_.now());  // "next turn", or at once after a wake()
+        else
+          arm_utask_timer(loop_.now() + yield_delay_);  // polling without letting time pass
         return false;
       case hal::Step::Kind::Failed: {
         std::string source = path();
@@ -315,6 +315,12 @@ class Execution final : public std::enable_shared_from_this<Execution> {
     if (arg.variable) {
       auto it = f.vars.find(*arg.variable);
       v = it == f.vars.end() ? Value() : it->second;
+      if (v.is_unknown()) {  // whatever the type: IF must not take "no value" as false
+        fail("node " + std::to_string(node.id) + " (" + node.name + ") parameter " + arg.name + ": plan variable " +
+                 *arg.variable + " has no value yet",
+             Severity::Recoverable, path());
+        return std::nullopt;
+      }
       auto typed = detail::convert(v, arg.type);
       if (!typed) {
         fail("node " + std::to_string(node.id) + " (" + node.name + ") parameter " + arg.name + ": plan variable " +
@@ -336,8 +342,8 @@ class Execution final : public std::enable_shared_from_this<Execution> {
 
   bool write_var(Frame& f, const std::string& name, const Value& value, const CompiledNode& node,
                  const std::string& what) {
-    auto decl = std::find_if(f.plan->variables.begin(), f.plan->variables.end(), [&](const auto& d) { return d.name == name; });
-    const auto type = decl == f.plan->variables.end() ? proto::ValueType::Unknown : decl->type;
+    const auto* decl = f.plan->variable(name);
+    const auto type = decl ? decl->type : proto::ValueType::Unknown;
     auto v = detail::convert(value, type);
     if (!v) {
       fail("node " + std::to_string(node.id) + " (" + node.name + ") " + what + ": " + describe(value) +
@@ -382,10 +388,19 @@ class Execution final : public std::enable_shared_from_this<Execution> {
     announced_ = false;
   }
 
+  // One more piece of work at the current robot time; false when the run must yield.
+  bool spend() {
+    if (loop_.now() != spin_time_) {
+      spin_time_ = loop_.now();
+      spin_ = 0;
+    }
+    return ++spin_ < max_transitions_;
+  }
+
   void pump() {
-    int budget = max_transitions_;
+    int budget = max_transitions_;  // on a RealLoop the clock always moves: still yield per turn
     while (state_ == State::Running && !utask_) {
-      if (budget-- <= 0) {
+      if (budget-- <= 0 || !spend()) {
         // A chain of zero-time nodes: let the loop run other work, and let robot time move.
         continue_at(loop_.now() + yield_delay_);
         return;
@@ -471,7 +486,6 @@ class Execution final : public std::enable_shared_from_this<Execution> {
     auto ctx = std::make_unique<hal::UTaskContext>(
         hal::UTaskContext{loop_, robot_, std::move(inputs), {}, std::move(wake), node.category});
     utask_ = ActiveUTask{std::move(task), std::move(ctx), serial, false};
-    busy_steps_ = 0;
     hal::Step step;
     if (guarded([&] { step = utask_->task->start(*utask_->ctx); })) return;
     handle_step(std::move(step));  // pump() continues the walk if it moved on

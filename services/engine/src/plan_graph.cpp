@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 
 namespace actionpool::engine::detail {
@@ -96,10 +97,10 @@ class Compiler {
       for (const auto& rv : node.return_values) variables.insert(rv.value.empty() ? rv.name : rv.value);
     for (std::size_t i = 0; i < defs.size(); ++i) compile_node(*defs[i], out->nodes[i], variables, stack);
     // Outputs may create variables that no Parameter declared.
-    for (const auto& n : out->nodes)
-      for (const auto& o : n.outputs)
-        if (std::none_of(out->variables.begin(), out->variables.end(), [&](const auto& v) { return v.name == o.variable; }))
-          out->variables.push_back({o.variable, ValueType::Unknown, {}});
+    for (const auto& n : out->nodes) {
+      for (const auto& o : n.outputs) out->declare({o.variable, ValueType::Unknown, {}});
+      if (n.worktask) out->height = std::max(out->height, 1 + n.worktask->height);
+    }
 
     connect(plan, *out, index);
     return out;
@@ -112,6 +113,17 @@ class Compiler {
   std::vector<proto::Error>& errors_;
   std::string path_;
   std::string plan_source_;
+  // Every workTask is compiled once, the first time a node calls it; later calls reuse it (its
+  // errors were reported at that first call). Without this, four calls per level at depth 10 cost
+  // a million compilations.
+  struct Compiled {
+    std::shared_ptr<const proto::Plan> source;
+    std::shared_ptr<const CompiledPlan> plan;
+  };
+  std::map<std::string, Compiled, std::less<>> compiled_;
+  // The depth limit was hit: the plan is refused, so no further workTask is compiled (a compile
+  // that hit the limit depends on where it was called from, so it is not kept either).
+  bool too_deep_ = false;
 
   static std::string at_line(int line) { return line > 0 ? " at line " + std::to_string(line) : ""; }
 
@@ -123,6 +135,7 @@ class Compiler {
   static std::string node_ref(const CompiledNode& n) { return "node " + std::to_string(n.id) + " (" + n.name + ")"; }
 
   void declare_variables(const proto::Plan& plan, CompiledPlan& out, const Names& extra) {
+    Names returns;
     auto declare = [&](const proto::Parameter& p, const char* what, bool is_return) {
       proto::Value initial;
       if (!p.value.empty()) {
@@ -134,33 +147,50 @@ class Compiler {
           initial = *v;
         }
       }
-      auto same = std::find_if(out.variables.begin(), out.variables.end(), [&](const auto& v) { return v.name == p.name; });
-      if (same == out.variables.end()) {
-        out.variables.push_back({p.name, p.type, initial});
-      } else if (!is_return) {
-        error(plan_source_, std::string(what) + " " + p.name + " is declared twice" + at_line(p.line));
-      } else if (same->type != ValueType::Unknown && p.type != ValueType::Unknown && same->type != p.type) {
-        error(plan_source_, "aPlan ReturnValue " + p.name + " is declared " + type_name(p.type) +
-                                " but the Parameter of that name is " + type_name(same->type) + at_line(p.line));
-      }
-      if (is_return) {
-        if (std::any_of(out.returns.begin(), out.returns.end(), [&](const auto& r) { return r.name == p.name; }))
-          error(plan_source_, "aPlan ReturnValue " + p.name + " is declared twice" + at_line(p.line));
+      if (out.variable(p.name)) {
+        // One name, one declaration: the loader's rule too (a Parameter and a ReturnValue of one
+        // name are refused there).
+        if (is_return && !returns.count(p.name))
+          error(plan_source_, "plan variable '" + p.name + "' is declared twice (a Parameter and a ReturnValue)" +
+                                  at_line(p.line));
         else
-          out.returns.push_back({p.name, p.type, initial});
+          error(plan_source_, std::string(what) + " " + p.name + " is declared twice" + at_line(p.line));
+        return;
+      }
+      out.declare({p.name, p.type, initial});
+      if (is_return) {
+        returns.insert(p.name);
+        out.returns.push_back({p.name, p.type, initial});
       }
     };
     for (const auto& p : plan.parameters) declare(p, "aPlan Parameter", false);
     for (const auto& r : plan.return_values) declare(r, "aPlan ReturnValue", true);
-    for (const auto& name : extra)
-      if (std::none_of(out.variables.begin(), out.variables.end(), [&](const auto& v) { return v.name == name; }))
-        out.variables.push_back({name, ValueType::Unknown, {}});
+    for (const auto& name : extra) out.declare({name, ValueType::Unknown, {}});
+  }
+
+  // "var_a, var_b, ..." (at most eight names), for messages.
+  static std::string some_names(const Names& names) {
+    std::string out;
+    int shown = 0;
+    for (const auto& n : names) {
+      if (shown++ == 8) return out + ", ...";
+      out += (out.empty() ? "" : ", ") + n;
+    }
+    return out.empty() ? "none" : out;
   }
 
   // `expected`: what the uTask or sub-plan takes, by name; `strict`: unknown names are errors.
   void compile_arguments(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
                          const std::vector<VariableDecl>& expected, bool strict, const std::string& takes) {
     Names seen;
+    // A workTask may take many Parameters: look them up by name.
+    std::map<std::string_view, std::size_t> expected_index;
+    if (expected.size() > 8)
+      for (std::size_t i = 0; i < expected.size(); ++i) expected_index.emplace(expected[i].name, i);
+    auto find_in = [&](const std::map<std::string_view, std::size_t>& idx, std::string_view name) {
+      auto it = idx.find(name);
+      return it == idx.end() ? expected.end() : expected.begin() + static_cast<std::ptrdiff_t>(it->second);
+    };
     for (const auto& p : node.parameters) {
       if (!seen.insert(p.name).second) {
         error(node_source(n), node_ref(n) + ": parameter " + p.name + " is given twice" + at_line(p.line));
@@ -169,7 +199,8 @@ class Compiler {
       Argument a;
       a.name = p.name;
       a.type = p.type;
-      auto decl = std::find_if(expected.begin(), expected.end(), [&](const auto& e) { return e.name == p.name; });
+      auto decl = expected.size() > 8 ? find_in(expected_index, p.name)
+                                      : std::find_if(expected.begin(), expected.end(), [&](const auto& e) { return e.name == p.name; });
       if (decl == expected.end()) {
         if (strict) {
           error(node_source(n), node_ref(n) + ": unknown parameter " + p.name + "; it takes " + takes + at_line(p.line));
@@ -181,6 +212,14 @@ class Compiler {
       if (variables.count(p.value)) {
         a.variable = p.value;
       } else {
+        // The thesis names plan variables var_<Name>; a String or Unknown literal of that form is a
+        // misspelt variable (IF would take the text as true), not text.
+        if ((p.type == ValueType::String || p.type == ValueType::Unknown) && p.value.rfind("var_", 0) == 0) {
+          error(node_source(n), node_ref(n) + ": parameter " + p.name + ": " + in_quotes(p.value) +
+                                    " names no plan variable (variables: " + some_names(variables) + ")" +
+                                    at_line(p.line));
+          continue;
+        }
         auto literal = proto::Value::parse(p.type, p.value);
         if (!literal) {
           error(node_source(n), node_ref(n) + ": parameter " + p.name + ": " + in_quotes(p.value) +
@@ -275,33 +314,45 @@ class Compiler {
       error(source, node_ref(n) + ": workTask recursion " + chain + node.name + at_line(node.line));
       return;
     }
-    if (static_cast<int>(stack.size()) >= limits_.max_worktask_depth) {
+    const auto too_deep = [&] {
+      too_deep_ = true;
       error(source, node_ref(n) + ": workTasks nested deeper than " + std::to_string(limits_.max_worktask_depth) +
                         at_line(node.line));
-      return;
+    };
+    Compiled sub;
+    if (auto it = compiled_.find(node.name); it != compiled_.end()) {
+      sub = it->second;
+      if (!sub.source) return;  // it could not be had; said at its first call
+      if (static_cast<int>(stack.size()) + sub.plan->height > limits_.max_worktask_depth) return too_deep();
+    } else {
+      if (too_deep_) return;
+      if (static_cast<int>(stack.size()) >= limits_.max_worktask_depth) return too_deep();
+      auto found = worktasks_->find(node.name);
+      if (!found.ok()) {
+        error(source, node_ref(n) + ": " + found.error().message + at_line(node.line), found.error().severity);
+        compiled_.emplace(node.name, Compiled{});
+        return;
+      }
+      sub.source = found.value();
+      if (!sub.source) {
+        error(source, node_ref(n) + ": workTask " + node.name + " not found" + at_line(node.line));
+        compiled_.emplace(node.name, Compiled{});
+        return;
+      }
+      stack.push_back(node.name);
+      const std::string saved_path = path_, saved_source = plan_source_;
+      sub.plan = compile(*sub.source, node.name, {}, source, stack);
+      path_ = saved_path;
+      plan_source_ = saved_source;
+      stack.pop_back();
+      if (!too_deep_) compiled_.emplace(node.name, sub);
     }
-    auto found = worktasks_->find(node.name);
-    if (!found.ok()) {
-      error(source, node_ref(n) + ": " + found.error().message + at_line(node.line), found.error().severity);
-      return;
-    }
-    const auto& sub_plan = found.value();
-    if (!sub_plan) {
-      error(source, node_ref(n) + ": workTask " + node.name + " not found" + at_line(node.line));
-      return;
-    }
-    stack.push_back(node.name);
-    const std::string saved_path = path_, saved_source = plan_source_;
-    auto sub = compile(*sub_plan, node.name, {}, source, stack);
-    path_ = saved_path;
-    plan_source_ = saved_source;
-    stack.pop_back();
 
     std::vector<VariableDecl> params;
-    for (const auto& p : sub_plan->parameters) params.push_back({p.name, p.type, {}});
+    for (const auto& p : sub.source->parameters) params.push_back({p.name, p.type, {}});
     compile_arguments(node, n, variables, params, true, list_names(params));
-    compile_outputs(node, n, sub->returns, true, list_names(sub->returns));
-    n.worktask = std::move(sub);
+    compile_outputs(node, n, sub.plan->returns, true, list_names(sub.plan->returns));
+    n.worktask = std::move(sub.plan);
   }
 
   void connect(const proto::Plan& plan, CompiledPlan& out, const std::map<int, int>& index) {
@@ -386,7 +437,37 @@ class Compiler {
       todo.push_back(n.next);
       todo.push_back(n.next_false);
     }
-    if (!final_reached) error(plan_source_, "no FINALSTATE can be reached from STARTSTATE");
+    if (!final_reached) {
+      error(plan_source_, "no FINALSTATE can be reached from STARTSTATE");
+      return;
+    }
+    // And from every node that can be reached, a FINALSTATE must be reachable: a loop with no way
+    // out beside a branch that ends would spin for ever once entered.
+    std::vector<std::vector<int>> into(out.nodes.size());
+    std::vector<int> finals;
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+      const auto& n = out.nodes[i];
+      if (n.kind == Kind::Final) finals.push_back(static_cast<int>(i));
+      for (int to : {n.next, n.next_false})
+        if (to >= 0) into[static_cast<std::size_t>(to)].push_back(static_cast<int>(i));
+    }
+    std::vector<bool> ends(out.nodes.size(), false);
+    while (!finals.empty()) {
+      const int i = finals.back();
+      finals.pop_back();
+      if (ends[static_cast<std::size_t>(i)]) continue;
+      ends[static_cast<std::size_t>(i)] = true;
+      for (int from : into[static_cast<std::size_t>(i)]) finals.push_back(from);
+    }
+    constexpr int shown = 5;
+    int stuck = 0;
+    for (std::size_t i = 0; i < out.nodes.size(); ++i) {
+      if (!seen[i] || ends[i]) continue;
+      if (stuck++ < shown)
+        error(node_source(out.nodes[i]), node_ref(out.nodes[i]) + " cannot reach a FINALSTATE (a loop with no way out)");
+    }
+    if (stuck > shown)
+      error(plan_source_, "and " + std::to_string(stuck - shown) + " more nodes cannot reach a FINALSTATE");
   }
 };
 
@@ -406,8 +487,8 @@ std::optional<proto::Value> convert(const proto::Value& value, proto::ValueType 
       if (auto i = value.as_int()) return proto::Value(*i);
       return std::nullopt;
     case ValueType::Double:
-      if (auto d = value.as_double()) return proto::Value(*d);
-      return std::nullopt;
+      if (auto d = value.as_double(); d && std::isfinite(*d)) return proto::Value(*d);
+      return std::nullopt;  // a Double plan value is finite, as a Double literal must be
     case ValueType::String: return proto::Value(value.as_string());
     case ValueType::Unknown: break;
   }

@@ -2,10 +2,12 @@
 // A Plan checked and turned into an executable graph: nodes by index, their exits resolved,
 // parameters split into plan-variable references and already parsed literals, workTasks compiled
 // in. Built once per start(); the interpreter then never looks at the XML model again.
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "actionpool/engine/worktask_source.hpp"
@@ -61,6 +63,19 @@ struct CompiledPlan {
   int start = -1;
   std::vector<VariableDecl> variables;
   std::vector<VariableDecl> returns;  // the plan's ReturnValues (also among variables)
+  std::map<std::string, std::size_t, std::less<>> index;  // variable name -> position in variables
+  int height = 1;  // levels of plans this one runs: 1 without workTasks, 1 + the deepest one's
+
+  const VariableDecl* variable(std::string_view var) const {
+    auto it = index.find(var);
+    return it == index.end() ? nullptr : &variables[it->second];
+  }
+  // Adds a variable unless one of that name exists; the one of that name either way.
+  VariableDecl& declare(VariableDecl decl) {
+    auto [it, fresh] = index.emplace(decl.name, variables.size());
+    if (fresh) variables.push_back(std::move(decl));
+    return variables[it->second];
+  }
 };
 
 struct CompileLimits {

@@ -30,8 +30,7 @@ PlanNode& node(Plan& p, int id) {
 Plan counted_loop() {
   Plan p = appendix_b();
   node(p, 1).parameters[1].value = "var_Name2";
-  p.parameters.push_back(P("var_i", ValueType::Integer, "0"));
-  p.return_values.push_back(P("var_i", ValueType::Integer, ""));
+  p.return_values.push_back(P("var_i", ValueType::Integer, "0"));  // a plan variable, returned
   p.nodes.push_back(N(6, "PS_uTaskCounter", "PS", {P("value", ValueType::Integer, "var_i")},
                       {P("result", ValueType::Integer, "var_i")}));
   p.nodes.push_back(N(7, "PS_uTaskCompare", "PS",
@@ -150,11 +149,18 @@ TEST_CASE("parameters read plan variables by name, else are literals of their de
   CHECK(f.done_at == doctest::Approx(2.0));
   CHECK(f.probe->resource == "PS");
 
-  // A String parameter whose text is not a variable is a literal, even if it looks like one.
+  // A String parameter whose text is not a variable is a literal ...
   Fixture g;
-  g.start(single(N(0, "PS_uTaskProbe", "PS", {P("echo", ValueType::String, "var_nothing")})));
+  g.start(single(N(0, "PS_uTaskProbe", "PS", {P("echo", ValueType::String, "nothing")})));
   g.loop.run_until_idle();
-  CHECK(g.probe->inputs.at("echo") == Value("var_nothing"));
+  CHECK(g.probe->inputs.at("echo") == Value("nothing"));
+  // ... unless it looks like one (var_<Name>): then it is a misspelt variable, refused before it runs.
+  Fixture h;
+  h.start(single(N(0, "PS_uTaskProbe", "PS", {P("echo", ValueType::String, "var_nothing")})));
+  h.loop.run_until_idle();
+  REQUIRE(h.result);
+  CHECK(h.result->error);
+  CHECK(h.probe->starts == 0);
 }
 
 TEST_CASE("start() overrides are converted to the Parameter's declared type; a bad one is a recoverable error") {

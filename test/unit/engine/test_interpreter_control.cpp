@@ -224,8 +224,7 @@ TEST_CASE("a zero-time loop yields to the event loop: other events run, robot ti
 TEST_CASE("a finite zero-time loop of 1000 turns completes with the right count") {
   Fixture f;
   Plan p;
-  p.parameters = {P("var_n", ValueType::Integer, "0")};
-  p.return_values = {P("var_n", ValueType::Integer, "")};
+  p.return_values = {P("var_n", ValueType::Integer, "0")};
   p.nodes = {Start(),
              N(1, "PS_uTaskCounter", "PS", {P("value", ValueType::Integer, "var_n")}, {P("result", ValueType::Integer, "var_n")}),
              N(2, "PS_uTaskCompare", "PS",

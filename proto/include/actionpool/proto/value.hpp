@@ -31,7 +31,7 @@ class Value {
 
   // Conversions used by uTasks; nullopt when the value cannot be read as that type
   // (a String "5" reads as Integer 5; a Double 2.0 reads as Integer 2; Unknown reads as nothing).
-  std::optional<std::int64_t> as_int() const;
+  std::optional<std::int64_t> as_int() const;  // never rounds or wraps: 2.5, 1e30, 2^63, inf, NaN: none
   std::optional<double> as_double() const;
   std::string as_string() const;   // any value rendered as text; Unknown -> ""
   bool truthy() const;             // IF input: non-zero number, non-empty string other than "0"/"false"
