@@ -167,9 +167,10 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
   }
 
   std::string patched(text);
-  // Each round closes one unclosed <Target> (the thesis listing needs one); the bound keeps a
-  // hostile file with thousands of them from costing thousands of re-parses.
-  for (int round = 0; round < 16; ++round) {
+  // Each round closes one unclosed <Target> (the thesis listing needs one). Past the bound the
+  // file is refused: a hostile file must not cost thousands of re-parses, and the tree of a
+  // failed parse is never used.
+  for (std::size_t round = 0;; ++round) {
     doc->buffer_ = patched;
     const pugi::xml_parse_result result =
         doc->doc_.load_buffer_inplace(doc->buffer_.data(), doc->buffer_.size(), pugi::parse_default,
@@ -182,6 +183,13 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
             name_offset > 0 ? start_tag_end(patched, static_cast<std::size_t>(name_offset))
                             : std::string_view::npos;
         if (end != std::string_view::npos && end > 0 && patched[end - 1] != '/') {
+          if (round == kMaxRecoveredTargets) {
+            sink.error(doc->line_of_offset(name_offset),
+                       "malformed XML: more than " + std::to_string(kMaxRecoveredTargets) +
+                           " unclosed <Target> elements (only a few are recovered, as in the "
+                           "thesis' sampleTask listing)");
+            return nullptr;
+          }
           sink.warn(doc->line_of_offset(name_offset),
                     "<Target> is not closed; treated as empty, as in the thesis' sampleTask listing");
           patched.insert(end, "/");  // no newline inserted: line numbers stay those of the file

@@ -21,6 +21,9 @@ inline constexpr std::size_t kMaxFileBytes = 64u * 1024u * 1024u;
 // After this many diagnostics from one file the loader stops reporting (a garbage file would
 // otherwise produce millions of lines).
 inline constexpr std::size_t kMaxDiagnosticsPerFile = 100;
+// How many unclosed <Target>s one file may have recovered (the thesis' sampleTask has one); a
+// file with more is malformed.
+inline constexpr std::size_t kMaxRecoveredTargets = 4;
 
 // Where diagnostics of one file go; counts them and stops at kMaxDiagnosticsPerFile.
 class Sink {

@@ -158,6 +158,34 @@ TEST_CASE("only an unclosed <Target> is recovered; other unclosed elements stay 
   CHECK(swallowed.diagnostics.str().find(":3: warning: unknown tag <Action> in <Target> (ignored)") != std::string::npos);
 }
 
+TEST_CASE("a tree from a failed parse is never used: past a few recovered <Target>s the file is malformed") {
+  // 17 unclosed Targets, garbage and a second root: the recovery bound must not leave the partial tree.
+  std::string many = "<Task name='t'>\n<Action filename='S.xml' order='0'/>\n";
+  for (int i = 0; i < 17; ++i) many += "<Target id='" + std::to_string(i) + "'>\n";
+  many += "</Task>\n<<garbage & <Task name='second'/>";
+  const auto t = parse_task(many);
+  CHECK_FALSE(t);
+  const Diagnostic* et = first_error(t.diagnostics);
+  REQUIRE(et);
+  CHECK(et->message.rfind("malformed XML", 0) == 0);
+  // A few unclosed Targets in an otherwise well-formed file are still recovered (the thesis needs one).
+  std::string two = "<Task name='t'>\n<Target id='1'>\n<Target id='2'>\n<Action filename='S.xml' order='0'/>\n</Task>";
+  const auto r = parse_task(two);
+  INFO(r.diagnostics.str());
+  CHECK(r);
+  // Past the bound: refused, with the bound named.
+  std::string five = "<Task name='t'>\n<Action filename='S.xml' order='0'/>\n";
+  for (int i = 0; i < 5; ++i) {
+    five += "<Target id='" + std::to_string(i) + "'>\n<Action filename='S.xml' order='" + std::to_string(i) + "'/>\n";
+  }
+  five += "</Task>";
+  const auto f = parse_task(five);
+  CHECK_FALSE(f);
+  const Diagnostic* ef = first_error(f.diagnostics);
+  REQUIRE(ef);
+  CHECK(ef->message.find("unclosed <Target>") != std::string::npos);
+}
+
 TEST_CASE("RESPONSE needs what its command needs") {
   auto el = [](const std::string& response) {
     return parse_el("<ELheader threshold='1' exeFilename='k'>" + response + "</ELheader>");
@@ -178,11 +206,14 @@ TEST_CASE("hostile input gives an error, never a crash") {
     deep += "</Task>";
     const auto t = parse_task(deep);
     CHECK_FALSE(t);  // unknown tag (warning) and no entries (error)
-    std::string unclosed = "<Task name='deep'>";
+    // One valid entry first, so only the malformed XML can make it fail.
+    std::string unclosed = "<Task name='deep'><Action filename='S.xml' order='0'/>";
     for (int i = 0; i < 10000; ++i) unclosed += "<Target id='1'>";
     const auto u = parse_task(unclosed);
     CHECK_FALSE(u);
-    CHECK(u.diagnostics.has_errors());
+    const Diagnostic* e = first_error(u.diagnostics);
+    REQUIRE(e);
+    CHECK(e->message.rfind("malformed XML", 0) == 0);
     std::string plan = "<Plan>";
     for (int i = 0; i < 10000; ++i) plan += "<SingleTask name='x' id='1'>";
     CHECK_FALSE(parse_plan(plan));
