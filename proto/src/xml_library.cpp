@@ -31,6 +31,13 @@ std::optional<std::filesystem::path> locate(const Library& library,
                                       " refused: " + *why);
     return std::nullopt;
   }
+  if (const auto escaped = library.outside(dirs, filename)) {
+    diagnostics.error(file, line, std::string(what) + " " + xml_detail::quote(filename) +
+                                      " refused: it is a symbolic link to " +
+                                      xml_detail::quote(escaped->string()) +
+                                      ", outside the library folder (path traversal)");
+    return std::nullopt;
+  }
   auto path = library.find(dirs, filename);
   if (!path) {
     diagnostics.error(file, line, std::string(what) + " " + xml_detail::quote(filename) +
@@ -64,12 +71,39 @@ std::optional<std::string> Library::refusal(std::string_view filename) {
   return std::nullopt;
 }
 
+std::optional<std::filesystem::path> Library::escapes(const std::filesystem::path& root,
+                                                      const std::filesystem::path& file) {
+  // Only the path is resolved (no file is opened): symlinks inside the folder may stay.
+  std::error_code ec;
+  const std::filesystem::path real_root = std::filesystem::weakly_canonical(root, ec);
+  if (ec) return std::nullopt;
+  const std::filesystem::path real = std::filesystem::weakly_canonical(file, ec);
+  if (ec) return std::nullopt;
+  const std::filesystem::path relative = real.lexically_relative(real_root);
+  if (relative.empty() || *relative.begin() == "..") return real;
+  return std::nullopt;
+}
+
+std::optional<std::filesystem::path> Library::outside(const std::vector<std::filesystem::path>& dirs,
+                                                      const std::string& filename) const {
+  if (refusal(filename)) return std::nullopt;
+  for (const auto& dir : dirs) {
+    std::error_code ec;
+    const std::filesystem::path candidate = dir / filename;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(candidate, ec))) continue;
+    return escapes(dir, candidate);  // the first folder holding the name is the one find() uses
+  }
+  return std::nullopt;
+}
+
 std::optional<std::filesystem::path> Library::find(const std::vector<std::filesystem::path>& dirs,
                                                    const std::string& filename) const {
   if (refusal(filename)) return std::nullopt;
   for (const auto& dir : dirs) {
     std::error_code ec;
     const std::filesystem::path candidate = dir / filename;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(candidate, ec))) continue;
+    if (escapes(dir, candidate)) return std::nullopt;  // a symlink out of the library
     if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
   }
   return std::nullopt;
@@ -110,8 +144,7 @@ void resolve(Action& action, const Library& library, Diagnostics& diagnostics) {
                                  action.source_file, in.line, diagnostics);
         if (!path) continue;
         Loaded<ElDef> el = load_el(*path);
-        diagnostics.items.insert(diagnostics.items.end(), el.diagnostics.items.begin(),
-                                 el.diagnostics.items.end());
+        diagnostics.append(el.diagnostics);
         if (!el) {
           diagnostics.error(action.source_file, in.line,
                             "EL file " + xml_detail::quote(in.filename) + " (" + path->string() +
@@ -143,12 +176,11 @@ void resolve(Task& task, const Library& library, Diagnostics& diagnostics) {
         r.failure = where.items.front().message;
       } else {
         Loaded<Action> loaded = load_action(*path);
-        diagnostics.items.insert(diagnostics.items.end(), loaded.diagnostics.items.begin(),
-                                 loaded.diagnostics.items.end());
+        diagnostics.append(loaded.diagnostics);
         if (loaded) {
           Diagnostics nested;
           resolve(*loaded.value, library, nested);
-          diagnostics.items.insert(diagnostics.items.end(), nested.items.begin(), nested.items.end());
+          diagnostics.append(nested);
           if (nested.has_errors()) {
             r.failure = "Action file " + xml_detail::quote(entry.filename) + " (" + path->string() +
                         ") names files that are missing or invalid";

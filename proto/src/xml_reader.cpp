@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 
@@ -110,16 +111,9 @@ std::string describe_mismatch(std::string_view text, const char* buffer, const p
 // ---- Sink ----------------------------------------------------------------------------------
 
 void Sink::add(bool error, int line, std::string message) {
-  if (error) ++errors_;
-  ++count_;
-  if (count_ > kMaxDiagnosticsPerFile) {
-    if (count_ == kMaxDiagnosticsPerFile + 1) {
-      out_.error(file_, 0, "too many problems; further diagnostics for this file are suppressed");
-    }
-    return;
-  }
   if (error) {
-    out_.error(file_, line, std::move(message));
+    ++errors_;
+    out_.error(file_, line, std::move(message));  // Diagnostics caps what it keeps per file
   } else {
     out_.warn(file_, line, std::move(message));
   }
@@ -415,9 +409,23 @@ std::vector<pugi::xml_node> Element::children(std::initializer_list<const char*>
 // ---- files ---------------------------------------------------------------------------------
 
 std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink) {
+  return read_file(file, sink, kMaxFileBytes);
+}
+
+std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink, std::size_t max_bytes) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    sink.error(0, std::filesystem::exists(file, ec) ? "not a regular file" : "file not found");
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (status.type() == std::filesystem::file_type::not_found ||
+      ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory) {
+    sink.error(0, "file not found");
+    return std::nullopt;
+  }
+  if (ec) {
+    sink.error(0, "cannot read file: " + ec.message());
+    return std::nullopt;
+  }
+  if (status.type() != std::filesystem::file_type::regular) {
+    sink.error(0, "not a regular file");
     return std::nullopt;
   }
   const auto size = std::filesystem::file_size(file, ec);
@@ -425,14 +433,14 @@ std::optional<std::string> read_file(const std::filesystem::path& file, Sink& si
     sink.error(0, "cannot read file: " + ec.message());
     return std::nullopt;
   }
-  if (size > kMaxFileBytes) {
+  if (size > max_bytes) {
     sink.error(0, "file is too large (" + std::to_string(size) + " bytes; the limit is " +
-                      std::to_string(kMaxFileBytes) + ")");
+                      std::to_string(max_bytes) + ")");
     return std::nullopt;
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    sink.error(0, "cannot open file");
+    sink.error(0, std::string("cannot read file: ") + std::strerror(errno));
     return std::nullopt;
   }
   std::string text(static_cast<std::size_t>(size), '\0');
@@ -442,3 +450,13 @@ std::optional<std::string> read_file(const std::filesystem::path& file, Sink& si
 }
 
 }  // namespace actionpool::proto::xml_detail
+
+namespace actionpool::proto {
+
+std::optional<std::string> read_input_file(const std::filesystem::path& file, std::size_t max_bytes,
+                                           Diagnostics& diagnostics) {
+  xml_detail::Sink sink(file.string(), diagnostics);
+  return xml_detail::read_file(file, sink, max_bytes);
+}
+
+}  // namespace actionpool::proto

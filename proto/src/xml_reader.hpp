@@ -18,14 +18,11 @@ namespace actionpool::proto::xml_detail {
 
 // Reads at most this much from a file; bigger files are refused, not parsed.
 inline constexpr std::size_t kMaxFileBytes = 64u * 1024u * 1024u;
-// After this many diagnostics from one file the loader stops reporting (a garbage file would
-// otherwise produce millions of lines).
-inline constexpr std::size_t kMaxDiagnosticsPerFile = 100;
 // How many unclosed <Target>s one file may have recovered (the thesis' sampleTask has one); a
 // file with more is malformed.
 inline constexpr std::size_t kMaxRecoveredTargets = 4;
 
-// Where diagnostics of one file go; counts them and stops at kMaxDiagnosticsPerFile.
+// Where diagnostics of one file go (Diagnostics keeps at most kMaxPerFile of them); counts errors.
 class Sink {
  public:
   Sink(std::string file, Diagnostics& out) : file_(std::move(file)), out_(out) {}
@@ -38,7 +35,6 @@ class Sink {
   void add(bool error, int line, std::string message);
   std::string file_;
   Diagnostics& out_;
-  std::size_t count_ = 0;
   std::size_t errors_ = 0;
 };
 
@@ -113,6 +109,7 @@ std::optional<Plan> read_plan(const ParsedXml& doc, Sink& sink, pugi::xml_node n
 std::optional<ElDef> read_el(const ParsedXml& doc, Sink& sink, pugi::xml_node node);
 
 // Reads a file into memory with a size limit; reports what went wrong.
-std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink);
+std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink);  // kMaxFileBytes
+std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink, std::size_t max_bytes);
 
 }  // namespace actionpool::proto::xml_detail

@@ -10,33 +10,73 @@ namespace actionpool::cli {
 
 namespace {
 
-// Folders stand for every *.xml file below them, in name order.
-std::vector<std::filesystem::path> expand(std::span<const std::filesystem::path> paths) {
-  std::vector<std::filesystem::path> files;
-  for (const std::filesystem::path& p : paths) {
+namespace fs = std::filesystem;
+
+struct Walk {
+  std::vector<fs::path> files;
+  proto::Diagnostics problems;  // folders that could not be read, links out of a folder
+};
+
+// Adds the *.xml files below `root`, in name order; every folder it cannot read is a problem,
+// and the walk goes on. Symbolic links to folders are not followed; a linked file whose real
+// path is outside `root` is refused before it is opened.
+void walk(const fs::path& root, Walk& out) {
+  std::vector<fs::path> found;
+  std::vector<fs::path> pending{root};
+  while (!pending.empty()) {
+    const fs::path dir = std::move(pending.back());
+    pending.pop_back();
     std::error_code ec;
-    if (!std::filesystem::is_directory(p, ec)) {
-      files.push_back(p);
-      continue;
+    fs::directory_iterator it(dir, ec);
+    for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+      std::error_code entry_ec;
+      const fs::file_status own = it->symlink_status(entry_ec);
+      if (fs::is_directory(own)) {
+        pending.push_back(it->path());
+      } else if (it->path().extension() == ".xml") {
+        if (const auto real = fs::is_symlink(own) ? proto::Library::escapes(root, it->path()) : std::nullopt) {
+          out.problems.error(it->path().string(), 0,
+                             "refused: it is a symbolic link to \"" + real->string() + "\", outside " +
+                                 root.string() + " (path traversal)");
+        } else if (!fs::is_directory(it->status(entry_ec))) {
+          found.push_back(it->path());  // a FIFO or device is refused by the loader, unopened
+        }
+      }
     }
-    std::vector<std::filesystem::path> found;
-    for (auto it = std::filesystem::recursive_directory_iterator(p, ec);
-         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-      if (it->is_regular_file(ec) && it->path().extension() == ".xml") found.push_back(it->path());
-    }
-    std::sort(found.begin(), found.end());
-    files.insert(files.end(), found.begin(), found.end());
+    if (ec) out.problems.error(dir.string(), 0, "cannot read folder: " + ec.message());
   }
-  return files;
+  std::sort(found.begin(), found.end());
+  out.files.insert(out.files.end(), found.begin(), found.end());
+}
+
+// Folders stand for every *.xml file below them.
+Walk expand(std::span<const fs::path> paths) {
+  Walk out;
+  for (const fs::path& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      walk(p, out);
+    } else {
+      out.files.push_back(p);  // the loader says what is wrong with it
+    }
+  }
+  return out;
 }
 
 }  // namespace
 
 int validate_files(std::span<const std::filesystem::path> paths, const proto::Library& library,
                    std::ostream& out) {
-  const std::vector<std::filesystem::path> files = expand(paths);
+  const Walk found = expand(paths);
+  const std::vector<fs::path>& files = found.files;
   std::set<std::string> printed;  // an Action named by several Tasks reports its problems once
   std::size_t valid = 0, errors = 0, warnings = 0;
+  std::size_t unread = found.problems.suppressed_errors;
+  for (const proto::Diagnostic& d : found.problems.items) {
+    out << d.str() << '\n';
+    unread += proto::Diagnostics::is_cap_notice(d) ? 0 : 1;
+  }
+  errors += unread;
   for (const std::filesystem::path& file : files) {
     proto::Loaded<proto::Document> loaded = proto::load_document(file);
     proto::Diagnostics diagnostics = std::move(loaded.diagnostics);
@@ -55,15 +95,20 @@ int validate_files(std::span<const std::filesystem::path> paths, const proto::Li
     for (const proto::Diagnostic& d : diagnostics.items) {
       if (!printed.insert(d.str()).second) continue;
       out << d.str() << '\n';
+      if (proto::Diagnostics::is_cap_notice(d)) continue;
       (d.severity == proto::Diagnostic::Severity::Error ? errors : warnings) += 1;
     }
+    errors += diagnostics.suppressed_errors;  // not printed, but found
+    warnings += diagnostics.suppressed_warnings;
     if (loaded && !diagnostics.has_errors()) ++valid;
   }
   const std::size_t invalid = files.size() - valid;
   out << files.size() << (files.size() == 1 ? " file" : " files") << " checked: " << valid
       << " valid, " << invalid << " invalid (" << errors << (errors == 1 ? " error, " : " errors, ")
-      << warnings << (warnings == 1 ? " warning)" : " warnings)") << '\n';
-  return invalid == 0 ? kExitOk : kExitFailure;
+      << warnings << (warnings == 1 ? " warning)" : " warnings)");
+  if (unread > 0) out << "; " << unread << (unread == 1 ? " entry" : " entries") << " not read";
+  out << '\n';
+  return invalid == 0 && unread == 0 ? kExitOk : kExitFailure;
 }
 
 std::optional<proto::Library> library_in(const std::filesystem::path& dir) {

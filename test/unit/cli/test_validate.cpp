@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -51,6 +52,15 @@ struct TempLibrary {
     return root / relative;
   }
 };
+
+// A valid Action file: the shipped Sleep.xml.
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+std::string valid_action() { return read_text(kSource / "tasks/actions/Sleep.xml"); }
 
 int run_binary(const std::string& args) {
   const std::string command = std::string("\"") + ACTIONPOOL_CLI_BINARY + "\" " + args + " >/dev/null 2>&1";
@@ -143,4 +153,70 @@ TEST_CASE("the actionpool binary: exit 0 valid, 1 invalid, 2 usage error") {
   CHECK(run_binary("validate --library /nonexistent x.xml") == 2);
   CHECK(run_binary("no-such-subcommand") == 2);
   CHECK(run_binary("help") == 0);
+}
+
+TEST_CASE("the diagnostic cap: 2000 missing Action files print about a hundred lines; 101 warnings stay valid") {
+  TempLibrary lib;
+  std::string task = "<Task name=\"Many\">\n";
+  for (int i = 0; i < 2000; ++i) task += "<Action filename=\"Missing" + std::to_string(i) + ".xml\" order=\"0\"/>\n";
+  const auto many = lib.write("tasks/tasks/Many.xml", task + "</Task>\n");
+  std::string attrs = "<Task name=\"Attrs\"";
+  for (int i = 0; i < 101; ++i) attrs += " a" + std::to_string(i) + "=\"1\"";
+  const auto warned = lib.write("tasks/tasks/Attrs.xml", attrs + "><Action filename=\"A.xml\" order=\"0\"/></Task>\n");
+  lib.write("tasks/actions/A.xml", valid_action());
+  const auto library = cli::library_in(lib.root);
+  REQUIRE(library);
+  const Result r = validate({many}, *library);
+  CHECK(r.code == cli::kExitFailure);
+  CHECK(r.lines.size() <= proto::Diagnostics::kMaxPerFile + 2);
+  CHECK(r.lines.back() == "1 file checked: 0 valid, 1 invalid (2000 errors, 0 warnings)");
+  const Result w = validate({warned}, *library);
+  INFO(w.lines.back());
+  CHECK(w.code == cli::kExitOk);
+  CHECK(w.lines.back() == "1 file checked: 1 valid, 0 invalid (0 errors, 101 warnings)");
+}
+
+TEST_CASE("a folder walk reports what it could not read, goes on, and fails") {
+  // Permissions do not bind root: the binary then runs as nobody (setpriv), which they do bind.
+  TempLibrary lib;
+  fs::permissions(lib.root, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                fs::perms::others_read | fs::perms::others_exec);
+  lib.write("tasks/actions/A.xml", valid_action());
+  lib.write("tasks/tasks/Good.xml", "<Task name=\"Good\"><Action filename=\"A.xml\" order=\"0\"/></Task>\n");
+  fs::create_directories(lib.root / "tasks/tasks/closed");
+  lib.write("tasks/tasks/closed/Hidden.xml", "<Task name=\"Hidden\"/>\n");
+  const auto secret = lib.write("tasks/tasks/Secret.xml", "<Task name=\"S\"><Action filename=\"A.xml\" order=\"0\"/></Task>\n");
+  fs::permissions(lib.root / "tasks/tasks/closed", fs::perms::none);
+  fs::permissions(secret, fs::perms::none);
+  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  const fs::path log = lib.root / "out.txt";
+  const std::string command = as_user + "\"" + ACTIONPOOL_CLI_BINARY + "\" validate --library \"" + lib.root.string() +
+                              "\" \"" + (lib.root / "tasks/tasks").string() + "\" >\"" + log.string() + "\" 2>&1";
+  const int status = std::system(command.c_str());
+  fs::permissions(lib.root / "tasks/tasks/closed", fs::perms::owner_all);
+  REQUIRE(WIFEXITED(status));
+  const std::string text = read_text(log);
+  INFO(text);
+  CHECK(WEXITSTATUS(status) == cli::kExitFailure);
+  CHECK(text.find((lib.root / "tasks/tasks/closed").string() + ": error: cannot read folder: Permission denied") !=
+        std::string::npos);
+  CHECK(text.find(secret.string() + ": error: cannot read file: Permission denied") != std::string::npos);
+  CHECK(text.find("file not found") == std::string::npos);
+  CHECK(text.find("2 files checked: 1 valid, 1 invalid (2 errors, 0 warnings); 1 entry not read") != std::string::npos);
+}
+
+TEST_CASE("a folder walk refuses a linked file whose real path is outside the folder") {
+  TempLibrary lib;
+  lib.write("tasks/actions/A.xml", valid_action());
+  fs::create_symlink("/etc/passwd", lib.root / "tasks/actions/passwd.xml");
+  fs::create_symlink("A.xml", lib.root / "tasks/actions/Alias.xml");
+  const auto library = cli::library_in(lib.root);
+  REQUIRE(library);
+  const Result r = validate({lib.root / "tasks/actions"}, *library);
+  CHECK(r.code == cli::kExitFailure);
+  REQUIRE(r.lines.size() == 2);
+  CHECK(r.lines[0] == (lib.root / "tasks/actions/passwd.xml").string() +
+                          ": error: refused: it is a symbolic link to \"/etc/passwd\", outside " +
+                          (lib.root / "tasks/actions").string() + " (path traversal)");
+  CHECK(r.lines[1] == "2 files checked: 2 valid, 0 invalid (1 error, 0 warnings); 1 entry not read");
 }

@@ -246,11 +246,43 @@ TEST_CASE("hostile input gives an error, never a crash") {
   }
   SUBCASE("a million unknown attributes are reported, but not a million times") {
     std::string many = "<Task name='t'";
-    for (int i = 0; i < 100000; ++i) many += " a" + std::to_string(i) + "='1'";
+    many.reserve(16u * 1000000u);
+    for (int i = 0; i < 1000000; ++i) many += " a" + std::to_string(i) + "='1'";
     many += "><Action filename='S.xml' order='0'/></Task>";
     const auto t = parse_task(many);
+    CHECK(t);  // warnings only
     CHECK(t.diagnostics.items.size() <= 101);
+    CHECK(t.diagnostics.suppressed_warnings == 1000000 - Diagnostics::kMaxPerFile);
   }
+}
+
+TEST_CASE("the diagnostic cap works both ways: every kind is capped, and its notice is no error") {
+  // 101 unknown attributes are warnings, so the file stays valid; the notice says more are not shown.
+  std::string many = "<Task name='t'";
+  for (int i = 0; i < 101; ++i) many += " a" + std::to_string(i) + "='1'";
+  many += "><Action filename='Sleep.xml' order='0'/></Task>";
+  const auto t = parse_task(many, "many.xml");
+  INFO(t.diagnostics.str());
+  CHECK(t);
+  CHECK_FALSE(t.diagnostics.has_errors());
+  CHECK(xml_test::count(t.diagnostics, Sev::Error) == 0);
+  CHECK(t.diagnostics.items.size() == Diagnostics::kMaxPerFile + 1);
+  CHECK(t.diagnostics.items.back().message.find("not shown") != std::string::npos);
+  // A suppressed error still makes the file invalid.
+  std::string then_error = many;
+  then_error.replace(then_error.find("order='0'"), 9, "order='x'");
+  CHECK_FALSE(parse_task(then_error));
+  // Resolution errors are capped too: a Task naming 5000 missing Action files.
+  std::string task = "<Task name='t'>";
+  for (int i = 0; i < 5000; ++i) task += "<Action filename='Missing" + std::to_string(i) + ".xml' order='0'/>";
+  task += "</Task>";
+  auto big = parse_task(task, "big.xml");
+  REQUIRE(big);
+  Diagnostics d;
+  resolve(*big.value, xml_test::library(), d);
+  CHECK(d.has_errors());
+  CHECK(d.items.size() <= Diagnostics::kMaxPerFile + 1);
+  CHECK(d.suppressed_errors == 5000 - Diagnostics::kMaxPerFile);
 }
 
 TEST_CASE("files that cannot be read are errors naming the file") {

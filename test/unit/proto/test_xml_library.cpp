@@ -1,6 +1,9 @@
 // Library folders: file names are looked up inside them only (no absolute paths, no "..").
 #include <doctest/doctest.h>
 
+#include <fstream>
+
+#include "temp_dir.hpp"
 #include "xml_test_util.hpp"
 
 using namespace actionpool::proto;
@@ -46,4 +49,36 @@ TEST_CASE("a Task naming an absolute Action path gets an error at the entry's li
         "t.xml:3: error: Action file \"/etc/passwd\" refused: absolute paths are not allowed; name a file "
         "inside the library folders");
   CHECK_FALSE(t.value->entries[0].action);
+}
+
+TEST_CASE("a symbolic link out of the library is refused as traversal; one inside it may stay") {
+  namespace fs = std::filesystem;
+  const actionpool::test::TempDir scratch("symlinks");
+  const fs::path& root = scratch.path();
+  fs::create_directories(root / "lib/actions");
+  fs::create_directories(root / "elsewhere");
+  std::ofstream(root / "lib/actions/Inside.xml") << "<Action name='Inside'><Plan/></Action>";
+  std::ofstream(root / "elsewhere/Outside.xml") << "<Action name='Outside'><Plan/></Action>";
+  fs::create_symlink("Inside.xml", root / "lib/actions/Alias.xml");
+  fs::create_symlink("/etc/passwd", root / "lib/actions/passwd.xml");
+  fs::create_symlink("/proc/self/environ", root / "lib/actions/environ.xml");
+  fs::create_symlink(root / "elsewhere", root / "lib/actions/tree");
+  Library lib;
+  lib.action_dirs = {root / "lib/actions"};
+  CHECK(lib.find(lib.action_dirs, "Inside.xml"));
+  CHECK(lib.find(lib.action_dirs, "Alias.xml"));
+  CHECK_FALSE(lib.outside(lib.action_dirs, "Alias.xml"));
+  for (const char* name : {"passwd.xml", "environ.xml", "tree/Outside.xml"}) {
+    CAPTURE(name);
+    CHECK_FALSE(lib.find(lib.action_dirs, name));
+    CHECK(lib.outside(lib.action_dirs, name));
+    auto t = parse_task(std::string("<Task name='t'>\n<Action filename='") + name + "' order='0'/></Task>", "t.xml");
+    REQUIRE(t);
+    Diagnostics d;
+    resolve(*t.value, lib, d);
+    REQUIRE(d.items.size() == 1);
+    CHECK(d.items[0].line == 2);
+    CHECK(d.items[0].message.find("refused: it is a symbolic link to") != std::string::npos);
+    CHECK(d.items[0].message.find("(path traversal)") != std::string::npos);
+  }
 }

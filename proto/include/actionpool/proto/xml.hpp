@@ -2,6 +2,7 @@
 // Load and save the thesis' XML formats. Every problem names file and line; unknown tags and
 // attributes are warnings, not silently dropped. Loading never throws on bad input.
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,12 +21,27 @@ struct Diagnostic {
   std::string str() const;  // "file:line: error: message"
 };
 
+// At most kMaxPerFile diagnostics of one file are kept (a garbage file or a Task naming 200,000
+// missing files must not print millions of lines); the rest are counted, and one warning per file
+// says so. A suppressed error still counts: has_errors() sees it.
 struct Diagnostics {
+  static constexpr std::size_t kMaxPerFile = 100;
   std::vector<Diagnostic> items;
+  std::size_t suppressed_errors = 0;
+  std::size_t suppressed_warnings = 0;
   bool has_errors() const;
   void warn(std::string file, int line, std::string message);
   void error(std::string file, int line, std::string message);
+  // Adds other's diagnostics through the same cap, with its suppressed counts.
+  void append(const Diagnostics& other);
   std::string str() const;  // one diagnostic per line
+  // The "further diagnostics are not shown" warning (neither an error nor a finding of its own).
+  static bool is_cap_notice(const Diagnostic& d);
+
+ private:
+  void add(Diagnostic d);
+  void suppress(const std::string& file, Diagnostic::Severity severity, std::size_t n);
+  std::map<std::string, std::size_t, std::less<>> shown_;  // per file, notices included
 };
 
 template <class T>
@@ -43,13 +59,26 @@ struct Library {
   std::vector<std::filesystem::path> worktask_dirs;
   // The shipped library under <root>/tasks (actions/, els/, tasks/, worktasks/).
   static Library shipped(const std::filesystem::path& repo_root);
-  // Resolve a bare file name against dirs; refuses absolute paths and "..".
+  // Resolve a bare file name against dirs; refuses absolute paths, ".." and symbolic links that
+  // lead out of the folder (outside() says where to).
   std::optional<std::filesystem::path> find(const std::vector<std::filesystem::path>& dirs,
                                             const std::string& filename) const;
+  // Where filename really is when the first of dirs holding it is left through a symbolic link.
+  std::optional<std::filesystem::path> outside(const std::vector<std::filesystem::path>& dirs,
+                                               const std::string& filename) const;
+  // The real path of file when it is not inside root once symbolic links are followed.
+  static std::optional<std::filesystem::path> escapes(const std::filesystem::path& root,
+                                                      const std::filesystem::path& file);
   // Why `filename` may not be looked up in a library folder (empty, absolute, "..", NUL), or
   // nullopt when it may. find() refuses exactly these names.
   static std::optional<std::string> refusal(std::string_view filename);
 };
+
+// Reads a regular file of at most max_bytes. Anything else (missing, unreadable, a FIFO or device,
+// too large) is an error naming the file, and such a file is never opened. Every loader reads
+// through this (XML library files: 64 MiB, world files, robot configs: see their loaders).
+std::optional<std::string> read_input_file(const std::filesystem::path& file, std::size_t max_bytes,
+                                           Diagnostics& diagnostics);
 
 // Parse from text (file_label names it in diagnostics) or from a file.
 Loaded<Task> parse_task(std::string_view xml, const std::string& file_label = "<string>");
