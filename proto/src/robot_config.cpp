@@ -146,15 +146,14 @@ Loaded<RobotConfig> parse_robot_config(std::string_view xml, const std::string& 
 }
 
 Loaded<RobotConfig> load_robot_config(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  Diagnostics read;
+  const auto text = read_input_file(file, kMaxRobotConfigBytes, read);
+  if (!text) {
     Loaded<RobotConfig> out;
-    out.diagnostics.error(file.string(), 0, "cannot open robot configuration file");
+    out.diagnostics = std::move(read);
     return out;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  auto out = parse_robot_config(ss.str(), file.string(), file.parent_path());
+  auto out = parse_robot_config(*text, file.string(), file.parent_path());
   if (out.value) out.value->file = file;
   return out;
 }

@@ -1,6 +1,7 @@
 // actionpool sim render --world FILE [--robot FILE] --out map.png : a top view of a simulator world.
 #include <opencv2/imgcodecs.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -58,11 +59,15 @@ int render(std::span<const std::string> args, std::ostream& out, std::ostream& e
       try {
         std::size_t used = 0;
         const double x = std::stod(*v, &used);
-        if (used != v->size() || (a == "--width" && (x < 100 || x > 8000))) throw std::invalid_argument("range");
+        // Written so NaN fails every test: `x < 100` alone lets a NaN width through.
+        if (used != v->size() || !std::isfinite(x) || (a == "--width" && !(x >= 100 && x <= 8000))) {
+          throw std::invalid_argument("range");
+        }
         if (a == "--time") opt.human_time = x;
         else opt.width_px = static_cast<int>(x);
       } catch (const std::exception&) {
-        err << "actionpool sim render: " << a << " '" << *v << "' is not a valid number\n";
+        err << "actionpool sim render: " << a << " '" << *v << "' is not a valid number ("
+            << (a == "--width" ? "100 to 8000 pixels" : "a finite time in s") << ")\n\n" << kUsage;
         return cli::kExitUsage;
       }
     } else {

@@ -13,13 +13,21 @@ namespace {
 struct View {
   double x0, y1, scale;
   int margin;
-  cv::Point px(Vec2 p) const {
-    return {margin + static_cast<int>(std::lround((p.x - x0) * scale)), margin + static_cast<int>(std::lround((y1 - p.y) * scale))};
-  }
+  cv::Point px(Vec2 p) const { return {margin + to_px((p.x - x0) * scale), margin + to_px((y1 - p.y) * scale)}; }
+  // Far outside the picture is clipped by OpenCV; only the int conversion must stay defined.
+  static int to_px(double v) { return std::isnan(v) ? 0 : static_cast<int>(std::lround(std::clamp(v, -1e6, 1e6))); }
 };
 
+// Draws at most kMaxMapLabelChars characters of a label (a 10 MB place name took 19 s).
+std::string bounded(const std::string& text) {
+  if (text.size() <= kMaxMapLabelChars) return text;
+  std::size_t cut = kMaxMapLabelChars;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xc0) == 0x80) --cut;  // not inside a UTF-8 character
+  return text.substr(0, cut) + "...";
+}
+
 void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& colour, double size = 0.38) {
-  // White halo so labels stay readable over lines.
+  // White halo so labels stay readable over lines. Callers pass bounded() text.
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, size, colour, 1, cv::LINE_AA);
 }
@@ -40,13 +48,21 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
   for (const auto& n : w.roadmap.nodes) grow(n.p);
   if (x0 > x1) x0 = y0 = 0, x1 = y1 = 1;
   const int margin = 36, bottom = 46;
-  const double scale = (o.width_px - 2 * margin) / std::max(1e-6, x1 - x0);
-  const int h = static_cast<int>(std::lround((y1 - y0) * scale)) + margin + bottom + (o.title.empty() ? 0 : 16);
+  const int width = std::clamp(o.width_px, kMinMapWidthPx, kMaxMapSidePx);
+  const int frame = margin + bottom + (o.title.empty() ? 0 : 16);  // rows that are not the map
+  // The scale fits the world's extent into the width and into the height cap, whichever is
+  // tighter: a 1 mm wide building or a 1 m x 10 km one must not ask for gigabytes.
+  double scale = (width - 2 * margin) / std::max(1e-6, x1 - x0);
+  if (y1 - y0 > 0) scale = std::min(scale, (kMaxMapSidePx - frame) / (y1 - y0));
+  if (!std::isfinite(scale) || !(scale > 0)) scale = 1e-9;  // extents beyond a double: an empty map
+  const int h = static_cast<int>(std::lround(std::clamp((y1 - y0) * scale, 0.0, static_cast<double>(kMaxMapSidePx - frame)))) + frame;
   const int top = o.title.empty() ? margin : margin + 16;
-  cv::Mat img(h, o.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat img(h, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const View v{x0, y1, scale, margin};
   auto P = [&](Vec2 p) { return v.px(p) + cv::Point(0, top - margin); };
-  const int lw = std::max(2, static_cast<int>(scale * 0.08));
+  // Thicknesses and radii stay in [1, 64]: OpenCV asserts 0 < thickness <= 32767.
+  auto pixels = [&](double metres, int lo) { return std::clamp(View::to_px(std::min(metres * scale, 64.0)), lo, 64); };
+  const int lw = pixels(0.08, 2);
 
   // Roadmap under everything else.
   if (o.roadmap) {
@@ -81,8 +97,8 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
   for (const auto& hs : w.humans) {
     const HumanState st = human_at(hs, o.human_time >= 0 ? o.human_time : hs.start_time);
     if (!st.present) continue;
-    const int lr = std::max(2, static_cast<int>(std::lround(hs.leg_radius * scale)));
-    cv::circle(img, P(st.body), static_cast<int>(std::lround(0.3 * scale)), {60, 60, 200}, 1, cv::LINE_AA);
+    const int lr = pixels(hs.leg_radius, 2);
+    cv::circle(img, P(st.body), pixels(0.3, 1), {60, 60, 200}, 1, cv::LINE_AA);
     for (const auto& l : st.legs) cv::circle(img, P(l), lr, {40, 40, 200}, cv::FILLED, cv::LINE_AA);
   }
   // Places: a green arrow along their heading.
@@ -93,7 +109,7 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
   }
   if (o.robot) {
     const Vec2 at{o.robot->x, o.robot->y}, hd{std::cos(o.robot->theta), std::sin(o.robot->theta)};
-    const int rr = std::max(3, static_cast<int>(std::lround(o.robot_radius * scale)));
+    const int rr = pixels(o.robot_radius, 3);
     cv::circle(img, P(at), rr, {230, 120, 30}, cv::FILLED, cv::LINE_AA);
     cv::line(img, P(at), P(at + hd * o.robot_radius * 1.6), {80, 30, 0}, 2, cv::LINE_AA);
   }
@@ -101,8 +117,9 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
   // that does not overlap a label already placed.
   if (o.labels) {
     std::vector<cv::Rect> taken;
-    auto place = [&](const std::string& t, cv::Point anchor, const cv::Scalar& colour, double size,
+    auto place = [&](const std::string& full, cv::Point anchor, const cv::Scalar& colour, double size,
                      std::initializer_list<cv::Point> offsets) {
+      const std::string t = bounded(full);
       int base = 0;
       const auto sz = cv::getTextSize(t, cv::FONT_HERSHEY_SIMPLEX, size, 1, &base);
       std::optional<cv::Rect> first;
@@ -111,8 +128,8 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
         cv::Point tl = anchor + off;
         if (off.x == -1) tl.x = anchor.x - sz.width / 2;
         if (off.x == -2) tl.x = anchor.x - sz.width - 6;
-        tl.x = std::clamp(tl.x, 2, img.cols - sz.width - 2);
-        tl.y = std::clamp(tl.y, 2, img.rows - sz.height - base - 2);
+        tl.x = std::max(2, std::min(tl.x, img.cols - sz.width - 2));  // a label wider than the map starts at 2
+        tl.y = std::max(2, std::min(tl.y, img.rows - sz.height - base - 2));
         const cv::Rect box(tl.x - 1, tl.y - 1, sz.width + 2, sz.height + base + 2);
         if (!first) first = box;
         bool clash = false;
@@ -146,14 +163,15 @@ cv::Mat render_map(const World& w, const MapRenderOptions& o) {
     for (const auto& p : w.places) place(p.name, P({p.x, p.y}), {30, 120, 30}, 0.33, around);
     for (const auto& ob : w.objects)
       place(ob.name, P({ob.x, ob.y}), ob.cls == "drink" ? cv::Scalar(0, 90, 200) : cv::Scalar(90, 90, 90), 0.33, around);
-    if (!o.title.empty()) label(img, o.title, {margin, 20}, {0, 0, 0}, 0.5);
+    if (!o.title.empty()) label(img, bounded(o.title), {margin, 20}, {0, 0, 0}, 0.5);
   }
   // 1 m scale bar.
   const cv::Point sb(margin, h - 14);
-  cv::line(img, sb, sb + cv::Point(static_cast<int>(scale), 0), {0, 0, 0}, 2);
+  const int metre = View::to_px(scale);
+  cv::line(img, sb, sb + cv::Point(metre, 0), {0, 0, 0}, 2);
   cv::line(img, sb + cv::Point(0, -4), sb + cv::Point(0, 4), {0, 0, 0}, 1);
-  cv::line(img, sb + cv::Point(static_cast<int>(scale), -4), sb + cv::Point(static_cast<int>(scale), 4), {0, 0, 0}, 1);
-  label(img, "1 m", sb + cv::Point(static_cast<int>(scale) + 6, 4), {0, 0, 0}, 0.36);
+  cv::line(img, sb + cv::Point(metre, -4), sb + cv::Point(metre, 4), {0, 0, 0}, 1);
+  label(img, "1 m", sb + cv::Point(std::min(metre, width) + 6, 4), {0, 0, 0}, 0.36);
   return img;
 }
 

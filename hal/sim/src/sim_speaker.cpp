@@ -54,7 +54,16 @@ void SimSpeaker::say(const std::string& text) {
       std::ostringstream name;
       name << "say-" << std::setw(4) << std::setfill('0') << n << "-" << std::fixed << std::setprecision(2) << u.time << ".wav";
       u.wav = dir_ / name.str();
-      std::thread(synthesise, u.wav.string(), text).detach();
+      {
+        std::lock_guard lock(pending_->mu);
+        ++pending_->running;
+      }
+      std::thread([pending = pending_, wav = u.wav.string(), text] {
+        synthesise(wav, text);
+        std::lock_guard lock(pending->mu);
+        --pending->running;
+        pending->done.notify_all();
+      }).detach();
     }
   }
   if (stderr_) std::clog << "[t=" << std::fixed << std::setprecision(2) << u.time << "] speaker: " << text << "\n";
@@ -63,6 +72,11 @@ void SimSpeaker::say(const std::string& text) {
     log_.push_back(u);
   }
   if (hook_) hook_(u);
+}
+
+bool SimSpeaker::wait_for_files(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(pending_->mu);
+  return pending_->done.wait_for(lock, timeout, [&] { return pending_->running == 0; });
 }
 
 std::vector<Utterance> SimSpeaker::log() const {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -60,6 +61,33 @@ std::vector<Vec2> footprint(const WorldObject& o) {
 
 namespace {
 
+constexpr long long kMinInteger = std::numeric_limits<long long>::min();
+constexpr long long kMaxInteger = std::numeric_limits<long long>::max();
+constexpr long long kMaxRoadmapId = std::numeric_limits<int>::max();
+constexpr long long kMaxWorldId = 9007199254740991;  // 2^53 - 1: exact as a double, room above for places
+
+std::string_view trimmed(std::string_view v) {
+  while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+  return v;
+}
+
+// The whole text is one finite number ("nan", "inf", "1abc" are not).
+std::optional<double> finite_number(std::string_view v) {
+  double out = 0;
+  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  if (ec != std::errc() || p != v.data() + v.size() || !std::isfinite(out)) return std::nullopt;
+  return out;
+}
+
+// A value for a message: quoted and shortened (a 10 MB attribute must not become the message).
+std::string shown(std::string_view v) {
+  constexpr std::size_t kMax = 60;
+  std::string out = "'" + std::string(v.substr(0, kMax)) + "'";
+  if (v.size() > kMax) out += "... (" + std::to_string(v.size()) + " characters)";
+  return out;
+}
+
 class Reader {
  public:
   Reader(std::string_view text, std::string label, proto::Diagnostics& d) : text_(text), label_(std::move(label)), d_(d) {
@@ -83,24 +111,44 @@ class Reader {
       if (!def) error(n, std::string("<") + n.name() + "> needs attribute '" + name + "'");
       return def.value_or(0.0);
     }
-    std::string_view v = a.value();
-    while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
-    while (!v.empty() && v.back() == ' ') v.remove_suffix(1);
-    double out = 0;
-    auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
-    if (ec != std::errc() || p != v.data() + v.size() || !std::isfinite(out)) {
-      error(n, std::string("<") + n.name() + "> attribute '" + name + "': '" + a.value() + "' is not a number");
+    const auto out = finite_number(trimmed(a.value()));
+    if (!out) {
+      error(n, std::string("<") + n.name() + "> attribute '" + name + "': " + shown(a.value()) + " is not a number");
       return def.value_or(0.0);
+    }
+    return *out;
+  }
+  // An integer in [lo, hi], checked before any conversion (1e300 or 4294967297 must not wrap).
+  long long integer(pugi::xml_node n, const char* name, std::optional<long long> def = std::nullopt,
+                    long long lo = kMinInteger, long long hi = kMaxInteger) {
+    auto a = n.attribute(name);
+    if (!a) {
+      if (!def) error(n, std::string("<") + n.name() + "> needs attribute '" + name + "'");
+      return def.value_or(0);
+    }
+    const std::string_view v = trimmed(a.value());
+    long long out = 0;
+    auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+    if (ec != std::errc() || p != v.data() + v.size()) {
+      // "3.0" is an integer too; anything else that is not a whole number in range is refused.
+      const auto d = finite_number(v);
+      if (!d || *d != std::floor(*d) || std::fabs(*d) > 9007199254740992.0) {
+        error(n, std::string("<") + n.name() + "> attribute '" + name + "' must be an integer from " +
+                     std::to_string(lo) + " to " + std::to_string(hi) + ", got " + shown(a.value()));
+        return def.value_or(0);
+      }
+      out = static_cast<long long>(*d);
+    }
+    if (out < lo || out > hi) {
+      error(n, std::string("<") + n.name() + "> attribute '" + name + "' must be an integer from " +
+                   std::to_string(lo) + " to " + std::to_string(hi) + ", got " + shown(a.value()));
+      return def.value_or(0);
     }
     return out;
   }
-  long integer(pugi::xml_node n, const char* name, std::optional<long> def = std::nullopt) {
-    const double v = num(n, name, def ? std::optional<double>(static_cast<double>(*def)) : std::nullopt);
-    if (v != std::floor(v)) {
-      error(n, std::string("<") + n.name() + "> attribute '" + name + "' must be an integer");
-      return 0;
-    }
-    return static_cast<long>(v);
+  unsigned seed(pugi::xml_node n, const char* name, long long fallback) {
+    if (!n.attribute(name)) return static_cast<unsigned>(static_cast<unsigned long long>(fallback));
+    return static_cast<unsigned>(integer(n, name, 0, 0, std::numeric_limits<unsigned>::max()));
   }
   bool flag(pugi::xml_node n, const char* name, bool def) {
     auto a = n.attribute(name);
@@ -188,10 +236,12 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
           while (is >> tok) {
             const auto comma = tok.find(',');
             double x = 0, y = 0;
-            if (comma == std::string::npos ||
-                std::from_chars(tok.data(), tok.data() + comma, x).ec != std::errc() ||
-                std::from_chars(tok.data() + comma + 1, tok.data() + tok.size(), y).ec != std::errc()) {
-              r.error(n, "<Polyline> point '" + tok + "' is not 'x,y'");
+            const auto px = comma == std::string::npos ? std::nullopt : finite_number(std::string_view(tok).substr(0, comma));
+            const auto py = comma == std::string::npos ? std::nullopt : finite_number(std::string_view(tok).substr(comma + 1));
+            if (px) x = *px;
+            if (py) y = *py;
+            if (!px || !py) {
+              r.error(n, "<Polyline> point " + shown(tok) + " is not 'x,y' with two finite numbers");
               bad = true;
               break;
             }
@@ -209,14 +259,14 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
       for (auto n : sec.children("WallSegment")) {
         r.known(n, {"id", "name", "x1", "y1", "x2", "y2", "bottom", "top", "texture_seed", "texture"});
         WallSegment ws;
-        ws.id = r.integer(n, "id");
+        ws.id = r.integer(n, "id", std::nullopt, kMinInteger, kMaxWorldId);
         claim_id(ws.id, n);
         ws.name = r.str(n, "name");
         ws.a = {r.num(n, "x1"), r.num(n, "y1")};
         ws.b = {r.num(n, "x2"), r.num(n, "y2")};
         ws.bottom = r.num(n, "bottom", 0.0);
         ws.top = r.num(n, "top", 2.5);
-        ws.texture_seed = static_cast<unsigned>(r.integer(n, "texture_seed", ws.id));
+        ws.texture_seed = r.seed(n, "texture_seed", ws.id);
         ws.texture_file = r.str(n, "texture");
         if (ws.a == ws.b) r.error(n, "<WallSegment> has zero length");
         if (!(ws.top > ws.bottom)) r.error(n, "<WallSegment> top must be above bottom");
@@ -228,7 +278,7 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
         r.known(n, {"id", "name", "class", "shape", "x", "y", "z", "yaw", "width", "depth", "height", "picture_seed",
                     "picture", "obstacle"});
         WorldObject o;
-        o.id = r.integer(n, "id");
+        o.id = r.integer(n, "id", std::nullopt, kMinInteger, kMaxWorldId);
         claim_id(o.id, n);
         o.name = r.str(n, "name");
         o.cls = r.str(n, "class", "object");
@@ -245,7 +295,7 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
         positive(n, "width", o.width);
         positive(n, "depth", o.depth);
         positive(n, "height", o.height);
-        o.picture_seed = static_cast<unsigned>(r.integer(n, "picture_seed", o.id));
+        o.picture_seed = r.seed(n, "picture_seed", o.id);
         o.picture_file = r.str(n, "picture");
         o.obstacle = r.flag(n, "obstacle", false);
         if (o.name.empty()) r.error(n, "<Object> needs a name");
@@ -256,7 +306,7 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
         r.known(n, {"id", "name", "x", "y", "theta"});
         Place p;
         if (n.attribute("id")) {
-          p.id = r.integer(n, "id");
+          p.id = r.integer(n, "id", std::nullopt, kMinInteger, kMaxWorldId);
           claim_id(p.id, n);
         } else {
           unnumbered_places.push_back(w.places.size());
@@ -275,13 +325,15 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
         if (n.type() != pugi::node_element) continue;
         if (std::string_view(n.name()) == "Node") {
           r.known(n, {"id", "x", "y", "name"});
-          rtl::Roadmap::Node node{static_cast<int>(r.integer(n, "id")), {r.num(n, "x"), r.num(n, "y")}, r.str(n, "name")};
+          const int id = static_cast<int>(r.integer(n, "id", std::nullopt, 0, kMaxRoadmapId));  // in range
+          rtl::Roadmap::Node node{id, {r.num(n, "x"), r.num(n, "y")}, r.str(n, "name")};
           if (node_index.count(node.id)) r.error(n, "roadmap node id " + std::to_string(node.id) + " is used twice");
           node_index[node.id] = static_cast<int>(w.roadmap.nodes.size());
           w.roadmap.nodes.push_back(node);
         } else if (std::string_view(n.name()) == "Edge") {
           r.known(n, {"from", "to"});
-          edges.push_back({n, {r.integer(n, "from"), r.integer(n, "to")}});
+          edges.push_back({n, {r.integer(n, "from", std::nullopt, 0, kMaxRoadmapId),
+                               r.integer(n, "to", std::nullopt, 0, kMaxRoadmapId)}});
         } else {
           r.warn(n, std::string("unknown element <") + n.name() + "> in <Roadmap>");
         }
@@ -290,7 +342,7 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
       for (auto n : sec.children("Human")) {
         r.known(n, {"id", "name", "start", "leg_radius", "leg_spacing", "height", "width", "picture_seed", "loop", "stay"});
         HumanScript h;
-        h.id = r.integer(n, "id");
+        h.id = r.integer(n, "id", std::nullopt, kMinInteger, kMaxWorldId);
         claim_id(h.id, n);
         h.name = r.str(n, "name");
         h.start_time = r.num(n, "start", 0.0);
@@ -300,7 +352,7 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
         h.width = r.num(n, "width", 0.5);
         positive(n, "leg_radius", h.leg_radius);
         positive(n, "leg_spacing", h.leg_spacing);
-        h.picture_seed = static_cast<unsigned>(r.integer(n, "picture_seed", h.id));
+        h.picture_seed = r.seed(n, "picture_seed", h.id);
         h.loop = r.flag(n, "loop", false);
         h.stay = r.flag(n, "stay", true);
         for (auto wp : n.children("Waypoint")) {
@@ -334,15 +386,14 @@ proto::Loaded<World> parse_world(std::string_view xml, const std::string& label,
 }
 
 proto::Loaded<World> load_world(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  proto::Diagnostics read;
+  const auto text = proto::read_input_file(file, kMaxWorldFileBytes, read);
+  if (!text) {
     proto::Loaded<World> out;
-    out.diagnostics.error(file.string(), 0, "cannot open world file");
+    out.diagnostics = std::move(read);
     return out;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_world(ss.str(), file.string(), file.parent_path());
+  return parse_world(*text, file.string(), file.parent_path());
 }
 
 std::string world_to_xml(const World& w) {

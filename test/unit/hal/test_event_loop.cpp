@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -61,6 +62,12 @@ TEST_CASE("VirtualLoop run_until_true stops at the predicate or the limit") {
   CHECK(n == 6);
 }
 
+namespace {
+double wall() {  // the clock RealLoop scales
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
 TEST_CASE("RealLoop runs work posted from another thread and honours time_scale") {
   RealLoop loop(100.0);  // 100x faster than the wall clock
   double started = loop.now();
@@ -73,9 +80,21 @@ TEST_CASE("RealLoop runs work posted from another thread and honours time_scale"
       });
     });
   });
+  const double wall_before = wall();
   loop.run();
+  const double wall_after = wall();
   poster.join();
   CHECK(fired_at - started >= 1.0);
+  // The scale itself: robot time between two readings is 100 x the wall time between them,
+  // bracketed by wall readings on both sides (exact whatever the scheduler does). With the scale
+  // ignored the robot interval would be 1/100 of the bracket.
+  const double w0a = wall(), r0 = loop.now(), w0b = wall();
+  while (wall() - w0b < 0.02) {
+  }
+  const double w1a = wall(), r1 = loop.now(), w1b = wall();
+  CHECK((r1 - r0) / 100.0 >= w1a - w0b - 1e-6);
+  CHECK((r1 - r0) / 100.0 <= w1b - w0a + 1e-6);
+  CHECK(wall_after - wall_before < fired_at - started);  // 1 robot second took well under 1 s of wall time
 }
 
 TEST_CASE("UTaskRegistry resolves <CATEGORY>_uTask<Name>, resource-specific first") {

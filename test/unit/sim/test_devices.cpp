@@ -1,9 +1,12 @@
 // The devices around the simulator: camera, speaker, the in-memory world model.
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 
 #include "actionpool/hal/wall_plane.hpp"
 #include "sim_test_support.hpp"
+#include "temp_dir.hpp"
 
 using namespace actionpool;
 
@@ -41,8 +44,8 @@ TEST_CASE("the camera renders the wall segment it looks at, with the PTU state i
 
 TEST_CASE("the speaker logs every utterance with its time and writes a WAV where espeak-ng exists") {
   hal::VirtualLoop loop;
-  const auto dir = std::filesystem::temp_directory_path() / "actionpool_speech_test";
-  std::filesystem::remove_all(dir);
+  const test::TempDir scratch("speech");
+  const auto dir = scratch / "speech";
   auto params = simtest::params_for(sim::PlatformKind::Differential, {4.0, 2.0, 0.0});
   params.speech_dir = dir;
   sim::SimRobot robot(simtest::shipped_world("mary_lab.xml"), params, loop);
@@ -56,8 +59,20 @@ TEST_CASE("the speaker logs every utterance with its time and writes a WAV where
   CHECK(log[0].time == doctest::Approx(2.5));
   CHECK(log[1].time == doctest::Approx(3.5));
   if (sim::SimSpeaker::espeak_available()) {
-    CHECK(log[0].wav.parent_path() == dir);
-    CHECK(log[0].wav.extension() == ".wav");
+    REQUIRE(robot.sim_speaker().wait_for_files(std::chrono::seconds(60)));  // a bound, not a delay
+    for (const auto& said : log) {
+      CHECK(said.wav.parent_path() == dir);
+      CHECK(said.wav.extension() == ".wav");
+      // The file is there and is a RIFF/WAVE file with samples, not just a name.
+      REQUIRE(std::filesystem::is_regular_file(said.wav));
+      CHECK(std::filesystem::file_size(said.wav) > 44);
+      std::ifstream in(said.wav, std::ios::binary);
+      char header[12] = {};
+      in.read(header, sizeof header);
+      CHECK(std::string(header, 4) == "RIFF");
+      CHECK(std::string(header + 8, 4) == "WAVE");
+    }
+    CHECK(log[0].wav != log[1].wav);
   } else {
     CHECK(log[0].wav.empty());
   }

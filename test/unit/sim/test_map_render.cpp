@@ -29,3 +29,41 @@ TEST_CASE("the map shows walls, coloured wall segments, places and the robot") {
   cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
   CHECK(cv::countNonZero(diff) > 100);
 }
+
+namespace {
+sim::World building(double width_m, double height_m) {
+  sim::World w;
+  const sim::Vec2 a{0, 0}, b{width_m, 0}, c{width_m, height_m}, d{0, height_m};
+  w.walls = {{a, b, 2.5}, {b, c, 2.5}, {c, d, 2.5}, {d, a, 2.5}};
+  return w;
+}
+}  // namespace
+
+TEST_CASE("any valid world renders in bounded memory, never with a thickness OpenCV refuses") {
+  // A 1 mm wide building asked for 2.2 GB and failed OpenCV's thickness assertion; 1 m x 10 km for 22 GB.
+  for (auto [wm, hm] : {std::pair{0.001, 0.001}, {0.001, 2.0}, {1.0, 10000.0}, {10000.0, 1.0}, {1e-9, 1e300}}) {
+    CAPTURE(wm);
+    CAPTURE(hm);
+    const cv::Mat img = sim::render_map(building(wm, hm));
+    CHECK(img.cols == 900);
+    CHECK(img.rows <= sim::kMaxMapSidePx);
+    CHECK(img.rows > 0);
+  }
+  sim::MapRenderOptions wide;
+  wide.width_px = 1 << 30;  // the library clamps what the command line already refuses
+  CHECK(sim::render_map(building(1, 1), wide).cols == sim::kMaxMapSidePx);
+}
+
+TEST_CASE("labels are bounded: a 10 MB place name draws as its first characters") {
+  sim::World w = building(4, 3);
+  const std::string shown = std::string(sim::kMaxMapLabelChars, 'p');
+  w.places.push_back({2, shown + std::string(10u * 1024u * 1024u, 'q'), 2.0, 1.5, 0.0});
+  const cv::Mat huge = sim::render_map(w);
+  w.places.back().name = shown + "...";
+  const cv::Mat cut = sim::render_map(w);
+  REQUIRE(huge.size() == cut.size());
+  cv::Mat diff;
+  cv::absdiff(huge, cut, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  CHECK(cv::countNonZero(diff) == 0);
+}

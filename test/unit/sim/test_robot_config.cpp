@@ -1,7 +1,13 @@
 // The robot config picks the HAL driver by name; the sim driver builds the robot it describes.
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+
+#include <chrono>
+#include <fstream>
+
 #include "actionpool/hal/driver.hpp"
+#include "temp_dir.hpp"
 #include "actionpool/sim/sim_robot.hpp"
 
 using namespace actionpool;
@@ -89,7 +95,7 @@ TEST_CASE("bad driver parameters name the parameter") {
   check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"platform\" value=\"hovercraft\"/>",
         "'hovercraft' is not one of rolloottori, differential, mary, omni");
   check("", "needs parameter 'world'");
-  check("<Param name=\"world\" value=\"../worlds/missing.xml\"/>", "cannot open world file");
+  check("<Param name=\"world\" value=\"../worlds/missing.xml\"/>", "missing.xml: error: file not found");
   check("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"start\" value=\"nowhere\"/>",
         "'nowhere' is neither \"x, y[, theta]\" nor a place of the world");
   auto ok = parse("<Param name=\"world\" value=\"../worlds/office.xml\"/><Param name=\"start\" value=\"3, 6.5, 0.5\"/>");
@@ -108,6 +114,24 @@ TEST_CASE("a service defined twice is an error that names the line") {
   CHECK(cfg.diagnostics.str().find("defined twice") != std::string::npos);
 }
 
+TEST_CASE("a robot config must be a regular file within the size limit") {
+  auto dev = proto::load_robot_config("/dev/zero");
+  CHECK_FALSE(dev);
+  REQUIRE(dev.diagnostics.items.size() == 1);
+  CHECK(dev.diagnostics.items[0].str() == "/dev/zero: error: not a regular file");
+  const test::TempDir dir("robot");
+  REQUIRE(::mkfifo((dir / "fifo.xml").c_str(), 0600) == 0);
+  auto fifo = proto::load_robot_config(dir / "fifo.xml");
+  CHECK_FALSE(fifo);
+  CHECK(fifo.diagnostics.str().find("error: not a regular file") != std::string::npos);
+  std::ofstream(dir / "big.xml") << "<Robot name=\"r\">" << std::string(proto::kMaxRobotConfigBytes, ' ') << "</Robot>";
+  auto big = proto::load_robot_config(dir / "big.xml");
+  CHECK_FALSE(big);
+  CHECK(big.diagnostics.str().find("error: file is too large") != std::string::npos);
+  auto missing = proto::load_robot_config(dir / "none.xml");
+  CHECK(missing.diagnostics.str() == (dir / "none.xml").string() + ": error: file not found\n");
+}
+
 TEST_CASE("robot config errors name file:line") {
   auto cfg = proto::parse_robot_config("<Robot name=\"r\" time_scale=\"-2\">\n<Resource name=\"base\"/>\n</Robot>", "r.xml");
   CHECK_FALSE(cfg);
@@ -122,9 +146,13 @@ TEST_CASE("robot config errors name file:line") {
 }
 
 TEST_CASE("time_scale: the simulator steps in robot time on a scaled real loop") {
-  auto cfg = parse("<Param name=\"world\" value=\"../worlds/mary_lab.xml\"/>");
+  auto cfg = proto::parse_robot_config(
+      "<Robot name=\"r\" time_scale=\"50\">\n<Resource name=\"base\" endpoint=\"tcp://127.0.0.1:0\"/>\n"
+      "<Driver name=\"sim\"><Param name=\"world\" value=\"../worlds/mary_lab.xml\"/></Driver>\n</Robot>\n",
+      "r.xml", std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/robots");
   REQUIRE(cfg);
-  hal::RealLoop loop(50.0);  // 50 robot seconds per wall-clock second
+  REQUIRE(cfg.value->time_scale == 50.0);  // read from the file, not assumed
+  hal::RealLoop loop(cfg.value->time_scale);  // 50 robot seconds per wall-clock second
   hal::DriverRegistry registry;
   sim::register_driver(registry);
   auto made = registry.create(*cfg.value, loop);
@@ -136,8 +164,15 @@ TEST_CASE("time_scale: the simulator steps in robot time on a scaled real loop")
   sr->simulator().on_step([&] {
     if (sr->simulator().time() >= 5.0) loop.stop();
   });
+  const auto wall = [] { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); };
+  const double w0a = wall(), r0 = loop.now(), w0b = wall();
   loop.run();
+  const double w1a = wall(), r1 = loop.now(), w1b = wall();
   CHECK(sr->simulator().time() >= 5.0);
   CHECK(sr->simulator().time() < 5.0 + 1e-6 + 0.02);
   CHECK(loop.now() >= 5.0 - 0.05);
+  // The scale: robot time over the run is 50 x its wall time, each now() read between two wall
+  // readings, so the bounds are exact whatever the scheduler does.
+  CHECK((r1 - r0) / 50.0 <= w1b - w0a + 1e-6);
+  CHECK((r1 - r0) / 50.0 >= w1a - w0b - 1e-6);
 }

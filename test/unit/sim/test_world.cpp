@@ -1,7 +1,12 @@
 // World files: the shipped worlds load, bad files give file:line errors, save/load round-trips.
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <fstream>
+
+#include "temp_dir.hpp"
 
 #include "actionpool/rtl/planner.hpp"
 #include "actionpool/sim/world.hpp"
@@ -79,11 +84,18 @@ TEST_CASE("save and load round-trip") {
     CHECK(v.humans[i].waypoints.back().p == w.humans[i].waypoints.back().p);
   }
   CHECK(v.objects[3].yaw == w.objects[3].yaw);  // 17 digits: bit-exact
-  const auto tmp = std::filesystem::temp_directory_path() / "actionpool_world_roundtrip.xml";
-  REQUIRE(sim::save_world(w, tmp).ok());
-  auto from_file = sim::load_world(tmp);
-  CHECK(from_file);
-  std::filesystem::remove(tmp);
+  // Every field the format has: the reloaded world saves to the same text, and a changed field
+  // shows (so this comparison can fail).
+  CHECK(sim::world_to_xml(v) == xml);
+  sim::World changed = v;
+  changed.humans.at(0).waypoints.at(0).pause += 1e-9;
+  CHECK(sim::world_to_xml(changed) != xml);
+  const test::TempDir dir("world-roundtrip");
+  REQUIRE(sim::save_world(w, dir / "saved.xml").ok());
+  auto from_file = sim::load_world(dir / "saved.xml");
+  REQUIRE(from_file);
+  CHECK(sim::world_to_xml(*from_file.value) == xml);
+  CHECK(from_file.value->folder == dir.path());
 }
 
 TEST_CASE("malformed XML names the line") {
@@ -122,7 +134,7 @@ TEST_CASE("semantic errors name file:line and what is wrong") {
   CHECK(first_error(w) == "w.xml:1: error: root element must be <World>, got <Wrld>");
 
   w = sim::load_world("/nonexistent/world.xml");
-  CHECK(first_error(w) == "/nonexistent/world.xml: error: cannot open world file");
+  CHECK(first_error(w) == "/nonexistent/world.xml: error: file not found");
 }
 
 TEST_CASE("unknown tags and attributes are warnings, not errors") {
@@ -145,4 +157,58 @@ TEST_CASE("polylines and places without ids") {
   CHECK(w.value->walls.size() == 3);
   CHECK(w.value->places[0].id == 11);
   CHECK(w.value->places[1].id == 12);
+}
+
+TEST_CASE("a world file must be a regular file within the size limit") {
+  // /dev/zero grew to 1.1 GB before ending in bad_alloc; a FIFO hung.
+  auto dev = sim::load_world("/dev/zero");
+  CHECK_FALSE(dev);
+  CHECK(first_error(dev) == "/dev/zero: error: not a regular file");
+  const test::TempDir dir("world");
+  const auto fifo = dir / "fifo.xml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  auto f = sim::load_world(fifo);
+  CHECK_FALSE(f);
+  CHECK(first_error(f) == fifo.string() + ": error: not a regular file");
+  const auto big = dir / "big.xml";
+  {
+    std::ofstream out(big);
+    out << "<World>";
+    out << std::string(sim::kMaxWorldFileBytes, ' ');
+    out << "</World>";
+  }
+  auto b = sim::load_world(big);
+  CHECK_FALSE(b);
+  CHECK(first_error(b).find("error: file is too large") != std::string::npos);
+}
+
+TEST_CASE("polyline points are parsed strictly, like <Wall> numbers") {
+  for (const char* points : {"nan,nan 1,1", "0,0 inf,1", "1abc,2xyz 3,4", "0,0 1,", "0,0 ,1", "0,0 1,1,1", "0x1,0 1,1"}) {
+    CAPTURE(points);
+    auto w = sim::parse_world(std::string("<World>\n<Walls><Polyline points=\"") + points + "\"/></Walls></World>", "w.xml");
+    CHECK_FALSE(w);
+    CHECK(first_error(w).rfind("w.xml:2: error: <Polyline> point '", 0) == 0);
+  }
+  CHECK(sim::parse_world("<World><Walls><Polyline points=\"0,0 1.5,-2e1\"/></Walls></World>"));
+}
+
+TEST_CASE("ids are range-checked before any conversion") {
+  auto w = sim::parse_world("<World>\n<Objects><Object id=\"1e300\" name=\"o\" x=\"0\" y=\"0\"/></Objects></World>", "w.xml");
+  CHECK_FALSE(w);
+  CHECK(first_error(w).rfind("w.xml:2: error: <Object> attribute 'id' must be an integer from", 0) == 0);
+  w = sim::parse_world("<World>\n<Objects><Object id=\"99999999999999999999\" name=\"o\" x=\"0\" y=\"0\"/></Objects></World>", "w.xml");
+  CHECK_FALSE(w);
+  // Roadmap ids are ints: 4294967297 used to wrap to 1.
+  w = sim::parse_world("<World>\n<Roadmap><Node id=\"1\" x=\"0\" y=\"0\"/><Node id=\"2\" x=\"1\" y=\"0\"/>\n"
+                       "<Node id=\"4294967297\" x=\"2\" y=\"0\"/>\n<Edge from=\"4294967297\" to=\"2\"/></Roadmap></World>",
+                       "w.xml");
+  CHECK_FALSE(w);
+  CHECK(first_error(w) == "w.xml:3: error: <Node> attribute 'id' must be an integer from 0 to 2147483647, got '4294967297'");
+  w = sim::parse_world("<World>\n<WallSegments><WallSegment id=\"5\" name=\"a\" x1=\"0\" y1=\"0\" x2=\"1\" y2=\"0\" "
+                       "texture_seed=\"-1\"/></WallSegments></World>", "w.xml");
+  CHECK_FALSE(w);
+  CHECK(first_error(w).find("'texture_seed' must be an integer from 0 to 4294967295") != std::string::npos);
+  auto ok = sim::parse_world("<World><Objects><Object id=\"7.0\" name=\"o\" x=\"0\" y=\"0\"/></Objects></World>");
+  REQUIRE(ok);
+  CHECK(ok.value->objects.at(0).id == 7);
 }

@@ -45,6 +45,10 @@ struct RobotConfig {
   std::filesystem::path resolve(const std::string& path) const;
 };
 
+// A robot configuration larger than this is refused unread (tasks/robots/README.md).
+inline constexpr std::size_t kMaxRobotConfigBytes = 1024u * 1024u;
+
+// Loads a regular file of at most kMaxRobotConfigBytes (a FIFO or device is never opened).
 Loaded<RobotConfig> load_robot_config(const std::filesystem::path& file);
 Loaded<RobotConfig> parse_robot_config(std::string_view xml, const std::string& file_label = "<string>",
                                        const std::filesystem::path& folder = {});

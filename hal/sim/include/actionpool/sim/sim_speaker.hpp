@@ -2,8 +2,11 @@
 // The simulated speaker (hal::Speaker): every utterance is logged with its robot time; where
 // /usr/bin/espeak-ng exists and an output folder is configured it is also synthesised to a WAV
 // file there (<dir>/say-<n>-<time>.wav), in the background so the loop never waits on it.
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -26,8 +29,16 @@ class SimSpeaker final : public hal::Speaker {
   std::vector<Utterance> log() const;
   static bool espeak_available();
   void on_say(std::function<void(const Utterance&)> fn) { hook_ = std::move(fn); }
+  // Waits until every WAV started so far is written (or the timeout passed); true when all are.
+  bool wait_for_files(std::chrono::milliseconds timeout) const;
 
  private:
+  struct Pending {  // shared with the background synthesis, which may outlive the speaker
+    std::mutex mu;
+    std::condition_variable done;
+    int running = 0;
+  };
+  std::shared_ptr<Pending> pending_ = std::make_shared<Pending>();
   const hal::EventLoop& loop_;
   std::filesystem::path dir_;
   bool stderr_;

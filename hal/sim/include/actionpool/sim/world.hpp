@@ -104,9 +104,12 @@ struct World {
 // Corners of an object's footprint, counter-clockwise.
 std::vector<Vec2> footprint(const WorldObject& o);
 
-// Load a world file; errors name file:line and what is wrong, warnings list unknown tags and
-// attributes. Semantic checks: unique non-reserved ids, edges between existing nodes, humans with
-// at least one waypoint, positive sizes.
+// A world file larger than this is refused unread (hal/sim/WORLD.md).
+inline constexpr std::size_t kMaxWorldFileBytes = 16u * 1024u * 1024u;
+
+// Load a world file (a regular file of at most kMaxWorldFileBytes); errors name file:line and
+// what is wrong, warnings list unknown tags and attributes. Semantic checks: unique non-reserved
+// ids, edges between existing nodes, humans with at least one waypoint, positive sizes.
 proto::Loaded<World> load_world(const std::filesystem::path& file);
 proto::Loaded<World> parse_world(std::string_view xml, const std::string& file_label = "<string>",
                                  const std::filesystem::path& folder = {});
