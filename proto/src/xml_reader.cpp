@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 
@@ -110,16 +111,9 @@ std::string describe_mismatch(std::string_view text, const char* buffer, const p
 // ---- Sink ----------------------------------------------------------------------------------
 
 void Sink::add(bool error, int line, std::string message) {
-  if (error) ++errors_;
-  ++count_;
-  if (count_ > kMaxDiagnosticsPerFile) {
-    if (count_ == kMaxDiagnosticsPerFile + 1) {
-      out_.error(file_, 0, "too many problems; further diagnostics for this file are suppressed");
-    }
-    return;
-  }
   if (error) {
-    out_.error(file_, line, std::move(message));
+    ++errors_;
+    out_.error(file_, line, std::move(message));  // Diagnostics caps what it keeps per file
   } else {
     out_.warn(file_, line, std::move(message));
   }
@@ -167,9 +161,10 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
   }
 
   std::string patched(text);
-  // Each round closes one unclosed <Target> (the thesis listing needs one); the bound keeps a
-  // hostile file with thousands of them from costing thousands of re-parses.
-  for (int round = 0; round < 16; ++round) {
+  // Each round closes one unclosed <Target> (the thesis listing needs one). Past the bound the
+  // file is refused: a hostile file must not cost thousands of re-parses, and the tree of a
+  // failed parse is never used.
+  for (std::size_t round = 0;; ++round) {
     doc->buffer_ = patched;
     const pugi::xml_parse_result result =
         doc->doc_.load_buffer_inplace(doc->buffer_.data(), doc->buffer_.size(), pugi::parse_default,
@@ -182,6 +177,13 @@ std::unique_ptr<ParsedXml> ParsedXml::parse(std::string_view text, Sink& sink) {
             name_offset > 0 ? start_tag_end(patched, static_cast<std::size_t>(name_offset))
                             : std::string_view::npos;
         if (end != std::string_view::npos && end > 0 && patched[end - 1] != '/') {
+          if (round == kMaxRecoveredTargets) {
+            sink.error(doc->line_of_offset(name_offset),
+                       "malformed XML: more than " + std::to_string(kMaxRecoveredTargets) +
+                           " unclosed <Target> elements (only a few are recovered, as in the "
+                           "thesis' sampleTask listing)");
+            return nullptr;
+          }
           sink.warn(doc->line_of_offset(name_offset),
                     "<Target> is not closed; treated as empty, as in the thesis' sampleTask listing");
           patched.insert(end, "/");  // no newline inserted: line numbers stay those of the file
@@ -407,9 +409,23 @@ std::vector<pugi::xml_node> Element::children(std::initializer_list<const char*>
 // ---- files ---------------------------------------------------------------------------------
 
 std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink) {
+  return read_file(file, sink, kMaxFileBytes);
+}
+
+std::optional<std::string> read_file(const std::filesystem::path& file, Sink& sink, std::size_t max_bytes) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    sink.error(0, std::filesystem::exists(file, ec) ? "not a regular file" : "file not found");
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (status.type() == std::filesystem::file_type::not_found ||
+      ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory) {
+    sink.error(0, "file not found");
+    return std::nullopt;
+  }
+  if (ec) {
+    sink.error(0, "cannot read file: " + ec.message());
+    return std::nullopt;
+  }
+  if (status.type() != std::filesystem::file_type::regular) {
+    sink.error(0, "not a regular file");
     return std::nullopt;
   }
   const auto size = std::filesystem::file_size(file, ec);
@@ -417,14 +433,14 @@ std::optional<std::string> read_file(const std::filesystem::path& file, Sink& si
     sink.error(0, "cannot read file: " + ec.message());
     return std::nullopt;
   }
-  if (size > kMaxFileBytes) {
+  if (size > max_bytes) {
     sink.error(0, "file is too large (" + std::to_string(size) + " bytes; the limit is " +
-                      std::to_string(kMaxFileBytes) + ")");
+                      std::to_string(max_bytes) + ")");
     return std::nullopt;
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    sink.error(0, "cannot open file");
+    sink.error(0, std::string("cannot read file: ") + std::strerror(errno));
     return std::nullopt;
   }
   std::string text(static_cast<std::size_t>(size), '\0');
@@ -434,3 +450,13 @@ std::optional<std::string> read_file(const std::filesystem::path& file, Sink& si
 }
 
 }  // namespace actionpool::proto::xml_detail
+
+namespace actionpool::proto {
+
+std::optional<std::string> read_input_file(const std::filesystem::path& file, std::size_t max_bytes,
+                                           Diagnostics& diagnostics) {
+  xml_detail::Sink sink(file.string(), diagnostics);
+  return xml_detail::read_file(file, sink, max_bytes);
+}
+
+}  // namespace actionpool::proto
