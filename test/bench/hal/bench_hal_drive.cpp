@@ -1,0 +1,51 @@
+// drive world=<w> n=<n> contacts=<c> timeouts=<t> err_p50=<x> within_2sd=<y> path_ratio_p50=<z>
+// (issue 11): each shipped world's robot drives N random start/target pairs (default 240) with the
+// world's scripted humans, and again without them (`drive_nopeople`, where the estimate's
+// calibration is judged); the estimate is taken just before each drive, the optimal path length
+// from a visibility graph over the inflated wall map (test/support/sim/drive_audit.hpp).
+// Usage: bench_hal_drive [N] [seed]
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "sim/drive_audit.hpp"
+
+using namespace actionpool;
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 240;
+  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  struct W {
+    const char* file;
+    const char* name;
+    sim::PlatformKind kind;
+  };
+  for (const W w : {W{"office.xml", "office", sim::PlatformKind::Differential}, W{"mary_lab.xml", "mary_lab", sim::PlatformKind::Omni}}) {
+    auto loaded = sim::load_world(std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/worlds/" + w.file);
+    if (!loaded) {
+      std::fprintf(stderr, "%s", loaded.diagnostics.str().c_str());
+      return 1;
+    }
+    for (bool people : {true, false}) {
+      drive_audit::Config cfg;
+      cfg.world = w.file;
+      cfg.kind = w.kind;
+      cfg.drives = n;
+      cfg.seed = seed;
+      cfg.people = people;
+      const auto drives = drive_audit::run(*loaded.value, cfg, [&](const drive_audit::Drive& d) {
+        if (!d.ok || d.contact)
+          std::fprintf(stderr, "  %s%s: (%.2f, %.2f) -> (%.2f, %.2f) est %.1f actual %.1f contact=%d min_human=%.3f panics=%d %s\n",
+                       w.name, people ? "" : " (no people)", d.start.x, d.start.y, d.goal.x, d.goal.y, d.estimate,
+                       d.actual, d.contact, d.min_human, d.panics, d.error.c_str());
+      });
+      const auto s = drive_audit::summarise(drives);
+      std::printf("%s world=%s n=%d contacts=%d timeouts=%d err_p50=%.3f within_2sd=%.3f path_ratio_p50=%.3f"
+                  " path_ratio_p90=%.3f path_ratio_max=%.3f bias_p50=%+.3f unreachable=%d min_human_m=%.3f\n",
+                  people ? "drive" : "drive_nopeople", w.name, s.n, s.contacts, s.timeouts, s.err_p50, s.within_2sd,
+                  s.path_ratio_p50, s.path_ratio_p90, s.path_ratio_max, s.bias_p50, s.unreachable, s.min_human);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
