@@ -192,6 +192,12 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
   const double theta0 = from.pose.size() > 2 ? from.pose[2] : 0.0;
   std::optional<Planner::Search> search;  // one Dijkstra per selection, only if some line is blocked
   const bool holo = driver_.limits().holonomic;
+  // A start inside the planner's inflation (where the robot still fits) is escaped first, exactly
+  // as the drive's path does (Planner::path).
+  Vec2 origin = start;
+  if (planner_->options().body_radius > 0 && !planner_->point_free(start))
+    if (auto e = planner_->escape(start)) origin = *e;
+  const double escape_len = distance(start, origin);
   std::lock_guard lock(cache_mu_);
   const std::size_t n = std::min(targets.size(), out.size());
   for (std::size_t i = 0; i < n; ++i) {
@@ -208,12 +214,12 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
       continue;
     }
     std::optional<PathCost> c;
-    if (distance(start, *goal) < 1e-9 || planner_->free_line(start, *goal, goal_cache_->wall_hint(i, *goal, *planner_))) {
+    if (distance(start, *goal) < 1e-9 || planner_->free_line(origin, *goal, goal_cache_->wall_hint(i, *goal, *planner_))) {
       PathCost d;
       d.direct = true;
-      d.length = distance(start, *goal);
-      d.degenerate = d.length < 1e-9;
-      d.first_heading = d.last_heading = std::atan2(goal->y - start.y, goal->x - start.x);
+      d.length = escape_len + distance(origin, *goal);
+      d.degenerate = distance(start, *goal) < 1e-9;
+      d.first_heading = d.last_heading = std::atan2(goal->y - origin.y, goal->x - origin.x);
       c = d;
     } else {
       if (!search) search = planner_->search_from(start);

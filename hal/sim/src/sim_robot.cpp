@@ -70,8 +70,14 @@ SimRobot::SimRobot(World world, SimRobotParams params, hal::EventLoop& loop)
       speaker_(loop, params_.speech_dir, params_.speech_to_stderr) {
   const double r = params_.sim.platform.radius + params_.planning_margin;
   // The planner's map: walls, wall segments and the footprints of furniture (static obstacles).
+  // The roadmap plus corner nodes, all visible pairs connected (issue 11: paths within a few per
+  // cent of the shortest); starts and goals where the body fits are escaped from the inflation.
+  rtl::PlannerOptions popt;
+  popt.visibility_graph = params_.visibility_graph;
+  popt.body_radius = params_.sim.platform.radius;
+  popt.inside_extent = true;
   auto planner = std::make_shared<rtl::Planner>(rtl::LineMap(sim_->world().obstacle_segments(), r + 0.1),
-                                                sim_->world().roadmap, r);
+                                                sim_->world().roadmap, r, popt);
   base_ = std::make_unique<rtl::BaseResource>(loop, dev_->motion, std::move(planner), params_.base, world_);
   ptu_ = std::make_unique<rtl::PtuResource>(loop, dev_->ptu, &dev_->loc, params_.ptu, world_);
   sim_->start();

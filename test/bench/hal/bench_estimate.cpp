@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -15,7 +16,11 @@
 
 using namespace actionpool;
 
-int main() {
+int main(int argc, char** argv) {
+  // Optional: the sizes to run (default 1000 10000 100000).
+  std::vector<int> sizes;
+  for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
+  if (sizes.empty()) sizes = {1000, 10000, 100000};
   auto loaded = sim::load_world(std::string(ACTIONPOOL_SOURCE_DIR) + "/tasks/worlds/office.xml");
   if (!loaded) {
     std::fprintf(stderr, "%s", loaded.diagnostics.str().c_str());
@@ -30,7 +35,7 @@ int main() {
   const rtl::LineMap map(world.obstacle_segments(), 0.5);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(0.3, 23.7), uy(0.3, 11.7), ut(-3.14, 3.14);
-  for (int n : {1000, 10000, 100000}) {
+  for (int n : sizes) {
     std::vector<hal::Target> targets;
     while (static_cast<int>(targets.size()) < n) {
       const rtl::Vec2 p{ux(rng), uy(rng)};

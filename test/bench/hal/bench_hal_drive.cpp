@@ -26,6 +26,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s", loaded.diagnostics.str().c_str());
       return 1;
     }
+    {  // the planner's graph: nodes, edges, and the nodes a free point sees on average
+      hal::VirtualLoop loop;
+      auto params = drive_audit::robot_params(w.kind, seed);
+      sim::SimRobot robot(*loaded.value, params, loop);
+      const auto& pl = robot.base().planner();
+      std::size_t links = 0, points = 0;
+      for (double x = 0.25; x < 24; x += 0.5)
+        for (double y = 0.25; y < 12; y += 0.5)
+          if (auto g = pl.visible_nodes({x, y}); !g.empty()) links += g.size(), ++points;
+      std::printf("planner world=%s nodes=%zu edges=%zu links_avg=%.1f\n", w.name, pl.nodes().size(), pl.edges(),
+                  points ? static_cast<double>(links) / static_cast<double>(points) : 0.0);
+    }
+    if (n == 0) continue;
     for (bool people : {true, false}) {
       drive_audit::Config cfg;
       cfg.world = w.file;

@@ -38,13 +38,15 @@ class Reference {
         for (Vec2 q : verts) dup = dup || rtl::distance(p, q) < 1e-6;
         if (!dup) verts.push_back(p);
       }
+    Vec2 lo{1e9, 1e9}, hi{-1e9, -1e9};  // nodes within the map's extent only (not around the outside)
+    for (Vec2 v : verts) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
     const int k = 16;
     const double R = (r_ + 0.003) / std::cos(M_PI / k);
     for (Vec2 v : verts)
       for (int i = 0; i < k; ++i) {
         const double a = 2 * M_PI * i / k;
         const Vec2 p = v + Vec2{R * std::cos(a), R * std::sin(a)};
-        if (map_.free_line(p, p, r_)) nodes_.push_back(p);
+        if (p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y && map_.free_line(p, p, r_)) nodes_.push_back(p);
       }
     const std::size_t n = nodes_.size();
     adj_.assign(n, {});

@@ -162,3 +162,75 @@ TEST_CASE("the planner's path is the shortest over the roadmap (brute force on r
   CHECK(checked > 150);
   CHECK(via_roadmap > 50);  // the roadmap was really needed in many of them
 }
+
+TEST_CASE("visibility graph: around a wall's end at the shortest length, never longer than the roadmap") {
+  // A wall from (5, -3) to (5, 2); no roadmap at all: the corner nodes alone find the way round.
+  const double r = 0.3;
+  PlannerOptions opt;
+  opt.visibility_graph = true;
+  const Planner p(LineMap({{{5, -3}, {5, 2}}}), Roadmap{}, r, opt);
+  CHECK(p.nodes().size() >= 5);
+  auto path = p.plan({0, 0}, {10, 0});
+  REQUIRE(path);
+  // The shortest way for a disc of radius r: tangent to the circle of radius r round (5, 2).
+  const double d = std::hypot(5.0, 2.0), t = std::sqrt(d * d - r * r);
+  const double ang = 2 * M_PI - 2 * std::atan2(5.0, 2.0) - 2 * std::acos(r / d);  // arc between the tangents
+  const double optimal = 2 * t + r * ang;
+  CHECK(path->length >= optimal - 1e-9);
+  CHECK(path->length <= optimal * 1.01);
+  for (std::size_t k = 0; k + 1 < path->points.size(); ++k) CHECK(p.free_line(path->points[k], path->points[k + 1]));
+
+  // Random worlds: never longer than Algorithm 2 on a random roadmap, every leg free.
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(0, 10);
+  int compared = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const auto walls = random_walls(rng, 6, 10);
+    Roadmap rm;
+    for (int i = 0; i < 10; ++i) rm.nodes.push_back({i + 1, {u(rng), u(rng)}, ""});
+    for (int i = 0; i < 10; ++i)
+      for (int j = i + 1; j < 10; ++j) rm.edges.push_back({i, j});
+    const Planner plain(LineMap(walls, 0.5), rm, 0.15);
+    const Planner vis(LineMap(walls, 0.5), rm, 0.15, opt);
+    const Vec2 s{u(rng), u(rng)}, g{u(rng), u(rng)};
+    const auto a = plain.plan(s, g);
+    const auto b = vis.plan(s, g);
+    if (!a) continue;
+    CAPTURE(trial);
+    REQUIRE(b.has_value());
+    CHECK(b->length <= a->length + 1e-9);
+    for (std::size_t k = 0; k + 1 < b->points.size(); ++k) CHECK(brute_free(walls, b->points[k], b->points[k + 1], 0.15));
+    ++compared;
+  }
+  CHECK(compared > 50);
+}
+
+TEST_CASE("a start or goal inside the inflation, where the body fits, is escaped; where it does not, no path") {
+  Roadmap rm;
+  rm.nodes = {{1, {2, 2}, ""}, {2, {8, 2}, ""}};
+  rm.edges = {{0, 1}};
+  PlannerOptions opt;
+  opt.body_radius = 0.25;  // planning radius 0.3: 5 cm of inflation
+  const std::vector<Segment> walls = {{{0, 0}, {10, 0}}, {{5, 0}, {5, 1.5}}};
+  const Planner p(LineMap(walls), rm, 0.3, opt);
+  const Planner strict(LineMap(walls), rm, 0.3);
+  const Vec2 start{1, 0.27}, goal{9, 0.28};  // 27 and 28 cm from the wall: the body fits
+  CHECK_FALSE(strict.plan(start, goal).has_value());
+  auto e = p.escape(start);
+  REQUIRE(e);
+  CHECK(p.point_free(*e));
+  CHECK(distance(*e, start) < 0.06);
+  auto path = p.plan(start, goal);
+  REQUIRE(path);
+  CHECK(path->points.front() == start);
+  CHECK(path->points.back() == goal);
+  CHECK(path->points[1] == *e);
+  // Every leg is free for the body; the inner legs for the planning radius.
+  for (std::size_t k = 0; k + 1 < path->points.size(); ++k) {
+    CHECK(brute_free(walls, path->points[k], path->points[k + 1], 0.25));
+    if (k > 0 && k + 2 < path->points.size()) CHECK(brute_free(walls, path->points[k], path->points[k + 1], 0.3));
+  }
+  // 20 cm from the wall the body itself does not fit: no path, no escape.
+  CHECK_FALSE(p.escape({1, 0.2}).has_value());
+  CHECK_FALSE(p.plan({1, 0.2}, goal).has_value());
+}

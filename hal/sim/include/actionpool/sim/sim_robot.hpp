@@ -25,6 +25,7 @@ struct SimRobotParams {
   rtl::BaseParams base;
   rtl::PtuParams ptu;
   double planning_margin = 0.05;           // planner radius = platform radius + margin [m]
+  bool visibility_graph = true;            // corner nodes + visibility edges (rtl::PlannerOptions)
   std::filesystem::path speech_dir;        // WAV output of the speaker ("" = log only)
   bool speech_to_stderr = true;
   std::map<std::string, std::string> aliases{{"PS", "base"}, {"BASE", "base"}, {"PTU", "ptu"}};
