@@ -38,6 +38,7 @@ void ObservationWriter::Impl::write(std::vector<Observation>& batch) {
   }
   stats.applied += r->applied;
   stats.rejected += r->rejected.size();
+  stats.out_of_order += r->out_of_order;
   if (!r->rejected.empty()) stats.last_error = r->rejected.back().second;
   if (opt.on_reject) {
     // The callback runs without our lock held by the caller's contract? It runs on this thread;

@@ -189,6 +189,10 @@ Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
                  "WITH RECURSIVE d(id) AS (SELECT id FROM objects WHERE node = ANY($1::bigint[])"
                  " UNION SELECT o.id FROM objects o JOIN d ON o.node = d.id)"
                  " SELECT " + kObjectSelect + " FROM objects o JOIN d ON o.id = d.id");
+    conn.prepare("wm_lineage",
+                 "WITH RECURSIVE a(id, node) AS (SELECT id, node FROM objects WHERE id = ANY($1::bigint[])"
+                 " UNION SELECT o.id, o.node FROM objects o JOIN a ON o.id = a.node)"
+                 " SELECT " + kObjectSelect + " FROM objects o JOIN a ON o.id = a.id");
     conn.prepare("wm_update", "UPDATE objects o SET " + kObjectSetClause +
                                   " FROM json_populate_recordset(NULL::objects, $1::json) r WHERE o.id = r.id");
     // Candidates from the GiST index on point(world_x, world_y), then the exact sphere test.
@@ -466,15 +470,51 @@ Result<Picture> WorldModel::picture(Id id, PictureSide side) {
 
 namespace {
 
-struct FrameWorlds {
-  std::map<Id, WorldPose> world;
-  const WorldPose& at(Id id) const { return world.at(id); }
+// The objects an observation batch touches, with all their ancestors, as the batch changes
+// them: world poses are resolved through this working copy, so an observation sees the frames
+// as the observations before it in the batch left them (issue 14, point 1).
+class WorkingTree {
+ public:
+  explicit WorkingTree(std::map<Id, Object> objects) : objs_(std::move(objects)) {}
+
+  Object* find(Id id) {
+    auto it = objs_.find(id);
+    return it == objs_.end() ? nullptr : &it->second;
+  }
+  const WorldPose& world(Id id) {
+    if (auto it = world_.find(id); it != world_.end()) return it->second;
+    const Object& o = objs_.at(id);
+    WorldPose w = id == kWorldId ? world_origin() : compose(world(o.node), o.place, o.place_var);
+    return world_.emplace(id, w).first->second;
+  }
+  // An object changed: every memoised world pose may depend on it.
+  void touched() { world_.clear(); }
+
+ private:
+  std::map<Id, Object> objs_;
+  std::map<Id, WorldPose> world_;
 };
 
-// thesis §5.4: the model keeps the present; an observation first brings the stored estimate to
-// its own time (constant velocity, variance grown by the process noise), then the Gaussian
-// product with the measurement, turned into the parent's frame, gives the new estimate.
-void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const WorldModel::Options& opt) {
+// Why an observation is not fused: it is older than the object's last evidence, and under a
+// motion model with process noise an old measurement is correlated with the prediction since
+// (fusing it as if independent would make the estimate over-confident). Counted in BatchResult.
+Error out_of_order(const Observation& obs, const Object& o) {
+  return make_error(ErrorCode::Conflict,
+                    "observation of object " + std::to_string(obs.object) + ": taken at t = " + std::to_string(obs.time) +
+                        ", before its last evidence at t = " + std::to_string(o.time) +
+                        " (out of order; with process noise it cannot be fused at its own time)");
+}
+
+bool carries_motion(const Observation& obs) { return obs.position || obs.heading || obs.velocity; }
+
+// thesis §5.4: the model keeps the present. An observation newer than the estimate first brings
+// the estimate to its own time (constant velocity, variance grown by the process noise). One
+// older than the estimate is brought forward instead: under a deterministic motion model
+// (process_noise = 0) a measurement of the state at t_obs is, through the known motion, a
+// measurement of the state at t_est (x_est = x_obs + v (t_est - t_obs)); with process noise it is
+// refused before apply() (out_of_order). The Gaussian product with the measurement, turned into
+// the parent's frame, gives the new estimate.
+void apply(Object& o, const Observation& obs, WorkingTree& tree, const WorldModel::Options& opt) {
   if (obs.detected) {
     double dt = obs.time - o.time;
     if (dt > 0) {
@@ -483,13 +523,14 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
       o.place_var.y += opt.process_noise * dt;
       o.place_var.z += opt.process_noise * dt;
     }
+    const double lag = dt < 0 ? -dt : 0;  // how far the measurement is brought forward
     Id frame = obs.position ? obs.position->frame : o.node;
     bool same_frame = frame == o.node;
     Eigen::Matrix3d r_in = Eigen::Matrix3d::Identity();  // measurement frame -> parent frame
     double g_offset = 0, g_var = 0;
     if (!same_frame) {
-      const WorldPose& fw = frames.at(frame);
-      const WorldPose& pw = frames.at(o.node);
+      const WorldPose fw = tree.world(frame);
+      const WorldPose& pw = tree.world(o.node);
       r_in = world_rotation(pw).transpose() * world_rotation(fw);
       g_offset = fw.pose.g - pw.pose.g;  // planar frames: headings add
       g_var = fw.var_g;
@@ -497,8 +538,8 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
     if (obs.position) {
       Gaussian3 m = obs.position->position;
       if (!same_frame) {
-        const WorldPose& fw = frames.at(frame);
-        const WorldPose& pw = frames.at(o.node);
+        const WorldPose fw = tree.world(frame);
+        const WorldPose& pw = tree.world(o.node);
         Eigen::Matrix3d mc = to_matrix(m.cov);
         PoseVariance mv{mc(0, 0), mc(1, 1), mc(2, 2), 0, 0, 0, mc(0, 1), mc(0, 2), mc(1, 2)};
         WorldPose mw = compose(fw, Pose{m.mean[0], m.mean[1], m.mean[2], 0, 0, 0}, mv);  // adds the frame's uncertainty
@@ -508,6 +549,9 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
         m.mean = {local.x(), local.y(), local.z()};
         m.cov = to_array(rp.transpose() * to_matrix(mw.position_cov) * rp);
       }
+      m.mean[0] += o.speed.x * lag;
+      m.mean[1] += o.speed.y * lag;
+      m.mean[2] += o.speed.z * lag;
       Gaussian3 prior{{o.place.x, o.place.y, o.place.z}, to_array(position_cov(o.place_var))};
       Gaussian3 post = fuse(prior, m);
       o.place.x = post.mean[0];
@@ -517,11 +561,11 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
     }
     if (obs.heading) {
       Gaussian1 post = fuse_angle({o.place.g, o.place_var.g},
-                                  {wrap_angle(obs.heading->mean + g_offset), obs.heading->var + g_var});
+                                  {wrap_angle(obs.heading->mean + g_offset + o.speed.g * lag), obs.heading->var + g_var});
       o.place.g = post.mean;
       o.place_var.g = post.var;
     }
-    if (obs.velocity) {
+    if (obs.velocity && lag == 0) {  // an older velocity is not the present one
       Eigen::Vector3d v = r_in * Eigen::Vector3d(obs.velocity->x, obs.velocity->y, obs.velocity->z);
       o.speed = Velocity{v.x(), v.y(), v.z(), obs.velocity->g};
     }
@@ -546,7 +590,7 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
   return guard("fusing observations", [&]() -> Result<BatchResult> {
     BatchResult result;
     std::vector<std::size_t> valid;
-    std::set<Id> targets;
+    std::set<Id> wanted;
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (auto e = validate(batch[i]); !e.ok()) {
         result.rejected.emplace_back(i, e.error());
@@ -558,50 +602,54 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
         continue;
       }
       valid.push_back(i);
-      targets.insert(batch[i].object);
+      wanted.insert(batch[i].object);
+      if (batch[i].position) wanted.insert(batch[i].position->frame);
     }
     if (valid.empty()) return result;
 
     WriteTx tx(*impl_->conn, durable, impl_->opt.keep_changes);
-    auto objs = load(tx.w, std::vector<Id>(targets.begin(), targets.end()));
-    // World poses of the measurement frames and the parents they are turned into.
-    std::set<Id> frame_ids;
-    for (std::size_t i : valid) {
-      const Observation& obs = batch[i];
-      auto it = objs.find(obs.object);
-      if (it == objs.end()) continue;
-      if (obs.position && obs.position->frame != it->second.node) {
-        frame_ids.insert(obs.position->frame);
-        frame_ids.insert(it->second.node);
-      }
+    std::map<Id, Object> loaded;
+    for (const auto& row : tx.w.exec_prepared("wm_lineage", id_array(std::vector<Id>(wanted.begin(), wanted.end())))) {
+      Object o = parse_object(row);
+      loaded.emplace(o.id, std::move(o));
     }
-    FrameWorlds frames;
-    for (auto& [id, o] : load(tx.w, std::vector<Id>(frame_ids.begin(), frame_ids.end()))) frames.world[id] = o.world;
+    WorkingTree tree(std::move(loaded));
+    const bool deterministic = impl_->opt.process_noise == 0;
 
-    std::map<Id, Object> changed;
+    std::map<Id, std::int64_t> stored_version;  // of the objects the batch changed
     for (std::size_t i : valid) {
       const Observation& obs = batch[i];
-      auto it = objs.find(obs.object);
-      if (it == objs.end()) {
+      Object* o = tree.find(obs.object);
+      if (!o) {
         result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
                                                      ": the object does not exist"));
         continue;
       }
-      if (obs.position && obs.position->frame != it->second.node && !frames.world.count(obs.position->frame)) {
+      if (obs.position && obs.position->frame != o->node && !tree.find(obs.position->frame)) {
         result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
                                                      ": frame " + std::to_string(obs.position->frame) +
                                                      " does not exist"));
         continue;
       }
-      auto [c, fresh] = changed.try_emplace(obs.object, it->second);
-      if (fresh) c->second.version += 1;
-      apply(c->second, obs, frames, impl_->opt);
+      if (obs.detected && obs.time < o->time && carries_motion(obs) && !deterministic) {
+        result.rejected.emplace_back(i, out_of_order(obs, *o));
+        ++result.out_of_order;
+        continue;
+      }
+      stored_version.try_emplace(obs.object, o->version);
+      apply(*o, obs, tree, impl_->opt);
+      tree.touched();
       ++result.applied;
     }
-    for (auto& [id, o] : changed)
+    std::map<Id, Object> changed;
+    for (const auto& [id, version] : stored_version) {
+      Object o = *tree.find(id);
+      o.version = version + 1;
       if (auto e = validate(o); !e.ok())  // cannot happen with valid inputs; never write a bad row
         return make_error(ErrorCode::InvalidArgument, "fusing observations of object " + std::to_string(id) +
                                                           " gave an invalid object: " + e.error().message);
+      changed.emplace(id, std::move(o));
+    }
     if (!changed.empty()) commit_objects(tx, std::move(changed), {});
     tx.commit();
     std::sort(result.rejected.begin(), result.rejected.end(),

@@ -28,6 +28,7 @@ class ObservationWriter {
 
   struct Stats {
     std::uint64_t submitted = 0, applied = 0, rejected = 0, batches = 0;
+    std::uint64_t out_of_order = 0;  // of the rejected: older than the object's last evidence
     std::optional<Error> last_error;
   };
 

@@ -26,6 +26,9 @@ namespace actionpool::worldmodel {
 struct BatchResult {
   std::size_t applied = 0;
   std::vector<std::pair<std::size_t, Error>> rejected;  // index in the batch, why
+  // Of the rejected: older than the object's last evidence while the model has process noise
+  // (ErrorCode::Conflict, "out of order"); see observe().
+  std::size_t out_of_order = 0;
 };
 
 enum class RemoveMode {
@@ -89,8 +92,13 @@ class WorldModel {
   // ---- observations ---------------------------------------------------------------------------
   // Fuses one observation (see observation.hpp) and commits durably.
   Result<Object> observe(const Observation& observation);
-  // Fuses many in one transaction. Observations that are invalid or name an unknown object are
-  // refused one by one (the rest is applied). durable = false commits without waiting for the
+  // Fuses many in one transaction, in order: each observation sees the objects (frames too) as
+  // the ones before it in the batch left them, so a batch gives exactly the result of its
+  // observations applied one by one. An observation older than the object's last evidence is
+  // brought forward with the object's velocity when process_noise is 0 (exact for that model);
+  // with process noise it is refused as out of order (counted in BatchResult::out_of_order).
+  // Observations that are invalid or name an unknown object are refused one by one (the rest
+  // is applied). durable = false commits without waiting for the
   // WAL flush: a crash may lose the last few hundred milliseconds of observations, never
   // consistency. Operator edits, statistics and the log always commit durably.
   Result<BatchResult> observe(std::span<const Observation> batch, bool durable = true);
