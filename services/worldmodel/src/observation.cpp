@@ -85,6 +85,15 @@ Gaussian1 fuse_angle(const Gaussian1& prior, const Gaussian1& measurement) {
   return out;
 }
 
+Gaussian1 fuse_hue(const Gaussian1& prior, const Gaussian1& measurement) {
+  auto wrap = [](double h) { return h - std::round(h); };  // to [-0.5, 0.5]
+  Gaussian1 m{prior.mean + wrap(measurement.mean - prior.mean), measurement.var};
+  Gaussian1 out = fuse(prior, m);
+  out.mean -= std::floor(out.mean);
+  if (out.mean >= 1) out.mean = 0;  // -tiny - floor(-tiny) rounds to 1
+  return out;
+}
+
 double update_existence(double prior, bool detected, const ExistenceModel& s, double floor) {
   double pd = detected ? s.p_detect : 1 - s.p_detect;
   double pf = detected ? s.p_false_alarm : 1 - s.p_false_alarm;

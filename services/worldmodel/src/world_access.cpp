@@ -13,8 +13,8 @@ Result<std::unique_ptr<WorldModelAccess>> WorldModelAccess::open(const std::stri
 
 WorldModelAccess::WorldModelAccess(WorldModel model) : model_(std::move(model)) {}
 
-hal::ObjectInfo WorldModelAccess::info(const Object& o, double now) {
-  WorldPose w = extrapolate_world(o, now);
+hal::ObjectInfo WorldModelAccess::info(const Object& o, double now, const WorldModel::Options& noise) {
+  WorldPose w = extrapolate_world(o, now, noise.process_noise, noise.heading_noise);
   hal::ObjectInfo i;
   i.id = o.id;
   i.name = o.name;
@@ -32,7 +32,7 @@ std::optional<hal::ObjectInfo> WorldModelAccess::object(Id id) const {
   std::lock_guard lk(mutex_);
   auto o = model_.get(id);
   if (!o.ok()) return std::nullopt;
-  return info(*o, model_.now());
+  return info(*o, model_.now(), model_.options());
 }
 
 std::vector<hal::ObjectInfo> WorldModelAccess::by_class(std::string_view cls) const {
@@ -41,7 +41,7 @@ std::vector<hal::ObjectInfo> WorldModelAccess::by_class(std::string_view cls) co
   auto r = model_.by_class(cls);
   if (!r.ok()) return out;
   double now = model_.now();
-  for (const Object& o : *r) out.push_back(info(o, now));
+  for (const Object& o : *r) out.push_back(info(o, now, model_.options()));
   return out;
 }
 

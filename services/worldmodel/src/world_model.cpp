@@ -110,6 +110,73 @@ std::vector<Id> ancestors(pqxx::work& w, Id id) {
   return out;
 }
 
+// Objects with all their ancestors, as a write changes them. World poses are resolved through
+// this copy with the full pose covariance (geometry.hpp), so an observation sees the frames as the
+// observations before it in the batch left them (issue 14, point 1), and the correlations along
+// the tree survive (point 3).
+class WorkingTree {
+ public:
+  explicit WorkingTree(std::map<Id, Object> objects) : objs_(std::move(objects)) {}
+
+  Object* find(Id id) {
+    auto it = objs_.find(id);
+    return it == objs_.end() ? nullptr : &it->second;
+  }
+  const PoseCov& world(Id id) {
+    if (auto it = world_.find(id); it != world_.end()) return it->second;
+    PoseCov w;
+    if (id != kWorldId) {
+      const Object& o = objs_.at(id);
+      w = compose(world(o.node), o.place, local_cov(o.place_var));
+    }
+    return world_.emplace(id, w).first->second;
+  }
+  // `from`'s frame in `to`'s frame. Only the local poses on the path between them through their
+  // lowest common ancestor contribute: what is above it moves both alike.
+  PoseCov relative(Id to, Id from) {
+    std::vector<Id> up_to = path(to), up_from = path(from);
+    std::set<Id> on_to(up_to.begin(), up_to.end());
+    Id common = kWorldId;
+    for (Id id : up_from)
+      if (on_to.count(id)) {
+        common = id;
+        break;
+      }
+    PoseCov a = chain(common, to), b = chain(common, from);
+    return compose(inverse(a), b.pose, b.cov);
+  }
+  // An object changed: every memoised world pose may depend on it.
+  void touched() { world_.clear(); }
+
+ private:
+  std::vector<Id> path(Id id) {  // id, its parent, ..., the world
+    std::vector<Id> out{id};
+    while (id != kWorldId) {
+      id = objs_.at(id).node;
+      out.push_back(id);
+    }
+    return out;
+  }
+  PoseCov chain(Id ancestor, Id id) {
+    if (id == ancestor) return PoseCov{};
+    const Object& o = objs_.at(id);
+    return compose(chain(ancestor, o.node), o.place, local_cov(o.place_var));
+  }
+
+  std::map<Id, Object> objs_;
+  std::map<Id, PoseCov> world_;
+};
+
+std::map<Id, Object> lineage(pqxx::transaction_base& w, const std::vector<Id>& ids) {
+  std::map<Id, Object> out;
+  if (ids.empty()) return out;
+  for (const auto& row : w.exec_prepared("wm_lineage", id_array(ids))) {
+    Object o = parse_object(row);
+    out.emplace(o.id, std::move(o));
+  }
+  return out;
+}
+
 // Writes the objects (created ones inserted) and re-resolves the world frame of them and of
 // everything below them; every written object is recorded as a change.
 std::map<Id, Object> commit_objects(WriteTx& tx, std::map<Id, Object> objs, const std::set<Id>& created) {
@@ -126,20 +193,12 @@ std::map<Id, Object> commit_objects(WriteTx& tx, std::map<Id, Object> objs, cons
   std::vector<Id> outside;
   for (const auto& [id, o] : objs)
     if (id != kWorldId && !objs.count(o.node)) outside.push_back(o.node);
-  std::map<Id, WorldPose> fixed;
-  for (auto& [id, o] : load(tx.w, outside)) fixed.emplace(id, o.world);
-
-  std::set<Id> resolved;
-  std::function<const WorldPose&(Id)> world_of = [&](Id id) -> const WorldPose& {
-    if (auto f = fixed.find(id); f != fixed.end()) return f->second;
-    Object& o = objs.at(id);
-    if (resolved.insert(id).second)
-      o.world = id == kWorldId ? world_origin() : compose(world_of(o.node), o.place, o.place_var);
-    return o.world;
-  };
+  std::map<Id, Object> all = lineage(tx.w, outside);
+  for (const auto& [id, o] : objs) all.insert_or_assign(id, o);
+  WorkingTree tree(std::move(all));
   std::vector<Object> inserts, updates;
   for (auto& [id, o] : objs) {
-    world_of(id);
+    o.world = id == kWorldId ? world_origin() : to_world_pose(tree.world(id));
     (created.count(id) ? inserts : updates).push_back(o);
   }
   if (!inserts.empty())
@@ -470,31 +529,6 @@ Result<Picture> WorldModel::picture(Id id, PictureSide side) {
 
 namespace {
 
-// The objects an observation batch touches, with all their ancestors, as the batch changes
-// them: world poses are resolved through this working copy, so an observation sees the frames
-// as the observations before it in the batch left them (issue 14, point 1).
-class WorkingTree {
- public:
-  explicit WorkingTree(std::map<Id, Object> objects) : objs_(std::move(objects)) {}
-
-  Object* find(Id id) {
-    auto it = objs_.find(id);
-    return it == objs_.end() ? nullptr : &it->second;
-  }
-  const WorldPose& world(Id id) {
-    if (auto it = world_.find(id); it != world_.end()) return it->second;
-    const Object& o = objs_.at(id);
-    WorldPose w = id == kWorldId ? world_origin() : compose(world(o.node), o.place, o.place_var);
-    return world_.emplace(id, w).first->second;
-  }
-  // An object changed: every memoised world pose may depend on it.
-  void touched() { world_.clear(); }
-
- private:
-  std::map<Id, Object> objs_;
-  std::map<Id, WorldPose> world_;
-};
-
 // Why an observation is not fused: it is older than the object's last evidence, and under a
 // motion model with process noise an old measurement is correlated with the prediction since
 // (fusing it as if independent would make the estimate over-confident). Counted in BatchResult.
@@ -522,36 +556,36 @@ void apply(Object& o, const Observation& obs, WorkingTree& tree, const WorldMode
       o.place_var.x += opt.process_noise * dt;
       o.place_var.y += opt.process_noise * dt;
       o.place_var.z += opt.process_noise * dt;
+      o.place_var.g = std::min(o.place_var.g + opt.heading_noise * dt, kUnknownAngleVariance);
     }
     const double lag = dt < 0 ? -dt : 0;  // how far the measurement is brought forward
     Id frame = obs.position ? obs.position->frame : o.node;
-    bool same_frame = frame == o.node;
-    Eigen::Matrix3d r_in = Eigen::Matrix3d::Identity();  // measurement frame -> parent frame
-    double g_offset = 0, g_var = 0;
-    if (!same_frame) {
-      const WorldPose fw = tree.world(frame);
-      const WorldPose& pw = tree.world(o.node);
-      r_in = world_rotation(pw).transpose() * world_rotation(fw);
-      g_offset = fw.pose.g - pw.pose.g;  // planar frames: headings add
-      g_var = fw.var_g;
-    }
+    // The measurement as a pose in its frame (the object upright in it, turned by the heading),
+    // then in the parent's frame with the uncertainty of every local pose between the two.
+    Pose mp;
+    Matrix6d mc = Matrix6d::Zero();
     if (obs.position) {
-      Gaussian3 m = obs.position->position;
-      if (!same_frame) {
-        const WorldPose fw = tree.world(frame);
-        const WorldPose& pw = tree.world(o.node);
-        Eigen::Matrix3d mc = to_matrix(m.cov);
-        PoseVariance mv{mc(0, 0), mc(1, 1), mc(2, 2), 0, 0, 0, mc(0, 1), mc(0, 2), mc(1, 2)};
-        WorldPose mw = compose(fw, Pose{m.mean[0], m.mean[1], m.mean[2], 0, 0, 0}, mv);  // adds the frame's uncertainty
-        Eigen::Matrix3d rp = world_rotation(pw);
-        Eigen::Vector3d local = rp.transpose() * (Eigen::Vector3d(mw.pose.x, mw.pose.y, mw.pose.z) -
-                                                  Eigen::Vector3d(pw.pose.x, pw.pose.y, pw.pose.z));
-        m.mean = {local.x(), local.y(), local.z()};
-        m.cov = to_array(rp.transpose() * to_matrix(mw.position_cov) * rp);
-      }
-      m.mean[0] += o.speed.x * lag;
-      m.mean[1] += o.speed.y * lag;
-      m.mean[2] += o.speed.z * lag;
+      const Gaussian3& g = obs.position->position;
+      mp.x = g.mean[0];
+      mp.y = g.mean[1];
+      mp.z = g.mean[2];
+      mc.topLeftCorner<3, 3>() = to_matrix(g.cov);
+    }
+    if (obs.heading) {
+      mp.g = obs.heading->mean;
+      mc(5, 5) = obs.heading->var;
+    }
+    PoseCov rel;  // the measurement frame in the parent's frame
+    PoseCov in_parent{mp, mc};
+    if (frame != o.node) {
+      rel = tree.relative(o.node, frame);
+      in_parent = compose(rel, mp, mc);
+    }
+    const Eigen::Matrix3d r_in = rotation(rel.pose.a, rel.pose.b, rel.pose.g);  // measurement frame -> parent frame
+    if (obs.position) {
+      Gaussian3 m{{in_parent.pose.x + o.speed.x * lag, in_parent.pose.y + o.speed.y * lag,
+                   in_parent.pose.z + o.speed.z * lag},
+                  to_array(in_parent.cov.topLeftCorner<3, 3>())};
       Gaussian3 prior{{o.place.x, o.place.y, o.place.z}, to_array(position_cov(o.place_var))};
       Gaussian3 post = fuse(prior, m);
       o.place.x = post.mean[0];
@@ -561,7 +595,7 @@ void apply(Object& o, const Observation& obs, WorkingTree& tree, const WorldMode
     }
     if (obs.heading) {
       Gaussian1 post = fuse_angle({o.place.g, o.place_var.g},
-                                  {wrap_angle(obs.heading->mean + g_offset + o.speed.g * lag), obs.heading->var + g_var});
+                                  {wrap_angle(in_parent.pose.g + o.speed.g * lag), in_parent.cov(5, 5)});
       o.place.g = post.mean;
       o.place_var.g = post.var;
     }
@@ -575,8 +609,8 @@ void apply(Object& o, const Observation& obs, WorkingTree& tree, const WorldMode
       o.size_var = post.var;
     }
     if (obs.colour) {
-      Gaussian1 post = fuse({o.colour, o.colour_var}, *obs.colour);
-      o.colour = std::clamp(post.mean, 0.0, 1.0);
+      Gaussian1 post = fuse_hue({o.colour, o.colour_var}, *obs.colour);
+      o.colour = post.mean;
       o.colour_var = post.var;
     }
     o.time = std::max(o.time, obs.time);
@@ -608,13 +642,8 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
     if (valid.empty()) return result;
 
     WriteTx tx(*impl_->conn, durable, impl_->opt.keep_changes);
-    std::map<Id, Object> loaded;
-    for (const auto& row : tx.w.exec_prepared("wm_lineage", id_array(std::vector<Id>(wanted.begin(), wanted.end())))) {
-      Object o = parse_object(row);
-      loaded.emplace(o.id, std::move(o));
-    }
-    WorkingTree tree(std::move(loaded));
-    const bool deterministic = impl_->opt.process_noise == 0;
+    WorkingTree tree(lineage(tx.w, std::vector<Id>(wanted.begin(), wanted.end())));
+    const bool deterministic = impl_->opt.process_noise == 0 && impl_->opt.heading_noise == 0;
 
     std::map<Id, std::int64_t> stored_version;  // of the objects the batch changed
     for (std::size_t i : valid) {

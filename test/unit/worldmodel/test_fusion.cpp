@@ -1,5 +1,7 @@
 // Observations: the Gaussian product on pose, size and colour; Bayesian existence; the time of
 // last evidence; measurements in another frame; refused observations change nothing.
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -208,4 +210,55 @@ TEST_CASE("refused observations change nothing; in a batch the others are applie
   CHECK(r.rejected[0].first == 1);
   CHECK(r.rejected[1].first == 2);
   CHECK(f.model.get(h.id)->place.x == 1);
+}
+
+TEST_CASE("hue fuses on its circle: 0.95 and 0.05 give red (0.0), not cyan (0.5)") {
+  auto g = wm::fuse_hue(wm::Gaussian1{0.95, 0.01}, wm::Gaussian1{0.05, 0.01});
+  double d = std::abs(std::remainder(g.mean, 1.0));
+  CHECK(d < 1e-12);
+  CHECK(g.mean >= 0);
+  CHECK(g.mean < 1);
+  CHECK(g.var == Approx(0.005));
+  auto h = wm::fuse_hue(wm::Gaussian1{0.9, 0.01}, wm::Gaussian1{0.2, 0.03});  // 0.9 + 0.25 · 0.3
+  CHECK(h.mean == Approx(0.975).epsilon(1e-12));
+
+  WmFixture f("fusion_hue");
+  auto o = prior(f, 1, 1, 1);
+  REQUIRE(f.model.update(o.id, [](wm::Object& x) { x.colour = 0.95; x.colour_var = 0.01; }).ok());
+  wm::Observation obs;
+  obs.object = o.id;
+  obs.time = 1001;
+  obs.colour = wm::Gaussian1{0.05, 0.01};
+  auto r = f.model.observe(obs).value();
+  CHECK(std::abs(std::remainder(r.colour, 1.0)) < 1e-12);
+}
+
+TEST_CASE("a heading measured in a rolled and pitched frame is the yaw of the full rotation") {
+  WmFixture f("fusion_heading3d");
+  wm::Object frame;
+  frame.node = wm::kWorldId;
+  frame.place = wm::Pose{0, 0, 0, 0.3, 0.2, 0.4};
+  frame.place_var = wm::PoseVariance{0, 0, 0, 0, 0, 0, 0, 0, 0};
+  frame = f.model.create(frame).value();
+  wm::Object o;
+  o.node = wm::kWorldId;
+  o.time = 1000;
+  o.place_var = wm::PoseVariance{1, 1, 1, 0.1, 0.1, 99.9, 0, 0, 0};  // heading unknown
+  o = f.model.create(o).value();
+  wm::Observation obs = at(o.id, 1001, 1, 0, 0, 0.01, 0.01, 0.01, frame.id);
+  obs.heading = wm::Gaussian1{1.2, 0.01};
+  auto r = f.model.observe(obs).value();
+  auto yaw_of = [](double h) {
+    Eigen::Matrix3d rw = (Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+                          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(h, Eigen::Vector3d::UnitZ()))
+                             .toRotationMatrix();
+    return std::atan2(rw(1, 0), rw(0, 0));
+  };
+  const double yaw = yaw_of(1.2);
+  const double slope = (yaw_of(1.2 + 1e-6) - yaw_of(1.2 - 1e-6)) / 2e-6;  // dg/dh
+  const double var_m = 0.01 * slope * slope;
+  CHECK(std::abs(yaw - 1.6) > 0.01);  // the planar sum would be 0.4 + 1.2
+  CHECK(r.place.g == Approx(yaw * 99.9 / (99.9 + var_m)).epsilon(1e-8));  // Kalman from 0, var 99.9
+  CHECK(r.place_var.g == Approx(99.9 * var_m / (99.9 + var_m)).epsilon(1e-6));
+  CHECK(r.place.g == Approx(yaw).epsilon(1e-5));
 }

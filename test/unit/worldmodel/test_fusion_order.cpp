@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "actionpool/worldmodel/frames.hpp"
+#include "actionpool/worldmodel/world_access.hpp"
 #include "wm_fixture.hpp"
 
 using doctest::Approx;
@@ -149,4 +150,36 @@ TEST_CASE("with process noise an older observation is refused as out of order an
   CHECK(got.place.x == Approx(20).epsilon(1e-14));
   CHECK(got.place_var.x == Approx(2.0 / 3));
   CHECK(got.size_var == Approx(99.9 * 0.01 / 99.91));
+}
+
+TEST_CASE("extrapolated variances grow with time: position and heading, when fusing and when reading") {
+  actionpool::test::PgTestDatabase db("order_noise");
+  double now = 1000;
+  wm::WorldModel::Options opt;
+  opt.clock = [&] { return now; };
+  opt.process_noise = 0.02;
+  opt.heading_noise = 0.01;
+  auto m = wm::WorldModel::open(db.url(), opt).value();
+  wm::Object o;
+  o.node = wm::kWorldId;
+  o.time = 1000;
+  o.place_var = wm::PoseVariance{0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0, 0, 0};
+  o.speed = wm::Velocity{0.5, 0, 0, 0.1};
+  auto id = m.create(o).value().id;
+  wm::Observation h;
+  h.object = id;
+  h.time = 1010;
+  h.heading = wm::Gaussian1{1.0, 0.1};
+  auto r = m.observe(h).value();
+  // predicted heading 0 + 0.1 · 10 = 1.0 with 0.1 + 0.01 · 10 = 0.2; measured 1.0 with 0.1
+  CHECK(r.place.g == Approx(1.0).epsilon(1e-12));
+  CHECK(r.place_var.g == Approx(0.2 * 0.1 / 0.3).epsilon(1e-12));
+
+  auto stored = m.get(id).value();
+  auto w = wm::extrapolate_world(stored, 1020, opt.process_noise, opt.heading_noise);
+  CHECK(w.var_g == Approx(stored.world.var_g + 0.1).epsilon(1e-12));
+  CHECK(w.position_cov[0] == Approx(stored.world.position_cov[0] + 0.2).epsilon(1e-12));
+  now = 1030;
+  auto access = wm::WorldModelAccess::info(stored, now, opt);
+  CHECK(access.pose.var_x == Approx(stored.world.position_cov[0] + 0.02 * 20).epsilon(1e-12));
 }

@@ -35,7 +35,10 @@ struct Observation {
   double time = 0;        // when the evidence was taken [s since 1970]
   bool detected = true;   // false: the object was in view and was not seen (a miss)
   std::optional<PositionMeasurement> position;
-  std::optional<Gaussian1> heading;  // g, in the position's frame (or the parent's without one)
+  // g, in the position's frame (or the parent's without one): the object is taken as upright in
+  // that frame, turned by g about its z axis; in a rolled or pitched frame the heading in the
+  // parent's frame is the yaw of that full rotation.
+  std::optional<Gaussian1> heading;
   std::optional<Velocity> velocity;  // replaces the stored one; in the same frame as heading
   std::optional<Gaussian1> size;
   std::optional<Gaussian1> colour;
@@ -50,6 +53,9 @@ Gaussian3 fuse(const Gaussian3& prior, const Gaussian3& measurement);
 Gaussian1 fuse(const Gaussian1& prior, const Gaussian1& measurement);
 // The same for an angle: the innovation is wrapped to (−π, π], the result too.
 Gaussian1 fuse_angle(const Gaussian1& prior, const Gaussian1& measurement);
+// The same for a hue (Table A.2 colour, a circle of period 1: 0 and 1 are both red): the
+// innovation is wrapped to (−0.5, 0.5], the result to [0, 1).
+Gaussian1 fuse_hue(const Gaussian1& prior, const Gaussian1& measurement);
 
 // Bayes' rule on existence: detected  P' = Pd P / (Pd P + Pfa (1 − P)),
 //                          missed    P' = (1 − Pd) P / ((1 − Pd) P + (1 − Pfa)(1 − P)),

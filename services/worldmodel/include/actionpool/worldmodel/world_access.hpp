@@ -22,7 +22,8 @@ class WorldModelAccess final : public hal::WorldAccess {
   std::vector<hal::ObjectInfo> by_class(std::string_view cls) const override;
   proto::Status store_texture(Id id, const hal::Image& image, bool front = true) override;
 
-  static hal::ObjectInfo info(const Object& object, double now);
+  // Extrapolated to now; the variances grow with the model's process and heading noise.
+  static hal::ObjectInfo info(const Object& object, double now, const WorldModel::Options& noise = {});
 
  private:
   mutable std::mutex mutex_;

@@ -43,7 +43,13 @@ class WorldModel {
     // empty. Simulations pass the robot Clock.
     std::function<double()> clock;
     std::size_t max_picture_bytes = kMaxPictureBytes;
-    double process_noise = 0;     // [m²/s] growth of position variance before fusing, per second
+    // The constant-velocity model's process noise: how fast the variances of an estimate grow
+    // with its age, when an observation brings it to its own time and when a reader extrapolates
+    // (WorldModelAccess). 0 (the default) says the world is static between observations.
+    // Velocities are not estimated here: an observation's velocity replaces the stored one, so
+    // only agents that track motion (the human tracker) set one; without, the object stands.
+    double process_noise = 0;     // [m²/s] position variance, per axis
+    double heading_noise = 0;     // [rad²/s] heading (g) variance
     double existence_floor = 1e-3;
     bool migrate = true;          // apply db/migrations on open (idempotent)
     // Change records kept for readers that fall behind; older ones are pruned as writes go on
