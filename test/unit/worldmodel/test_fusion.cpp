@@ -260,5 +260,4 @@ TEST_CASE("a heading measured in a rolled and pitched frame is the yaw of the fu
   CHECK(std::abs(yaw - 1.6) > 0.01);  // the planar sum would be 0.4 + 1.2
   CHECK(r.place.g == Approx(yaw * 99.9 / (99.9 + var_m)).epsilon(1e-8));  // Kalman from 0, var 99.9
   CHECK(r.place_var.g == Approx(99.9 * var_m / (99.9 + var_m)).epsilon(1e-6));
-  CHECK(r.place.g == Approx(yaw).epsilon(1e-5));
 }
