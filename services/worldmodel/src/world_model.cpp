@@ -256,17 +256,17 @@ Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
                                   " FROM json_populate_recordset(NULL::objects, $1::json) r WHERE o.id = r.id");
     // Candidates from the GiST index on point(world_x, world_y), then the exact sphere test.
     auto typed = [](std::string sql) {  // every parameter typed, so the operators resolve
-      for (const char* p : {"$1", "$2", "$3", "$4"})
+      for (const char* p : {"$1", "$2", "$3", "$4", "$6", "$7"})
         for (auto at = sql.find(p); at != std::string::npos; at = sql.find(p, at + 10))
           sql.replace(at, 2, std::string(p) + "::float8");
       return sql;
     };
     conn.prepare("wm_near", typed(
                  "SELECT " + kObjectSelect + " FROM objects o"
-                 " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $4, $2 - $4), point($1 + $4, $2 + $4))"
+                 " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $6, $2 - $6), point($1 + $6, $2 + $6))"
                  " AND (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3) <= $4 * $4"
-                 " AND o.id <> 0 AND ($5::text = '' OR o.class = $5::text)"
+                 " AND o.id <> 0 AND ($5::text = '' OR o.class = $5::text) AND o.existence >= $7"
                  " ORDER BY (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3), o.id"));
   } catch (const std::exception& e) {
@@ -443,11 +443,13 @@ Result<std::vector<Object>> WorldModel::by_name(std::string_view name) {
   });
 }
 
-Result<std::vector<Object>> WorldModel::by_class(std::string_view cls) {
+Result<std::vector<Object>> WorldModel::by_class(std::string_view cls, double min_existence) {
+  if (!(min_existence >= 0 && min_existence <= 1)) return invalid("by_class: min_existence must be in [0, 1]");
   return guard("finding objects by class", [&]() -> Result<std::vector<Object>> {
     pqxx::nontransaction w(*impl_->conn);
-    return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.class = $1 ORDER BY o.id",
-                                   std::string(cls)));
+    return parse_all(w.exec_params("SELECT " + kObjectSelect +
+                                       " FROM objects o WHERE o.class = $1 AND o.existence >= $2 ORDER BY o.id",
+                                   std::string(cls), min_existence));
   });
 }
 
@@ -460,13 +462,38 @@ Result<std::vector<Object>> WorldModel::children(Id id) {
   });
 }
 
-Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std::string_view cls) {
+Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std::string_view cls,
+                                             double min_existence) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
     return invalid("near: the point is not finite");
-  if (!std::isfinite(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
+  if (std::abs(p.x) > kMaxNearRadius || std::abs(p.y) > kMaxNearRadius || std::abs(p.z) > kMaxNearRadius)
+    return invalid("near: the point is more than 1e100 m from the origin");
+  if (std::isnan(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
+  if (!(min_existence >= 0 && min_existence <= 1)) return invalid("near: min_existence must be in [0, 1]");
+  radius = std::min(radius, kMaxNearRadius);  // +inf too: it covers every world, and r² stays finite
+  // The index box gets slack: its corners p ± r are rounded and could leave out an object the
+  // exact sphere test admits (1 ulp inside the radius). The sphere test decides.
+  const double box = radius * (1 + 1e-12) + 1e-12 * (1 + std::max(std::abs(p.x), std::abs(p.y)));
   return guard("finding objects near a point", [&]() -> Result<std::vector<Object>> {
     pqxx::nontransaction w(*impl_->conn);
-    return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls)));
+    return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls), box, min_existence));
+  });
+}
+
+Result<std::size_t> WorldModel::archive(double max_existence, double min_age) {
+  if (!(max_existence >= 0 && max_existence <= 1)) return invalid("archive: max_existence must be in [0, 1]");
+  if (!std::isfinite(min_age) || min_age < 0) return invalid("archive: min_age must be a finite number >= 0");
+  return guard("archiving objects", [&]() -> Result<std::size_t> {
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
+    auto gone = tx.w.exec_params(
+        "WITH gone AS (DELETE FROM objects o WHERE o.id > 1 AND o.existence <= $1 AND o.time <= $2"
+        "  AND NOT EXISTS (SELECT 1 FROM objects c WHERE c.node = o.id) RETURNING o.*)"
+        " INSERT INTO objects_archive (" + kObjectWriteColumns + ") SELECT " + kObjectWriteColumns +
+            " FROM gone RETURNING id, version",
+        max_existence, now() - min_age);
+    for (const auto& row : gone) tx.changed(row[0].as<Id>(), ChangeKind::Deleted, row[1].as<std::int64_t>() + 1);
+    tx.commit();
+    return gone.size();
   });
 }
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 #include <pugixml.hpp>
 
@@ -29,6 +30,58 @@ std::string base64(const std::vector<std::uint8_t>& in) {
     out += tbl[(v >> 12) & 63];
     out += i + 1 < in.size() ? tbl[(v >> 6) & 63] : '=';
     out += i + 2 < in.size() ? tbl[v & 63] : '=';
+  }
+  return out;
+}
+
+// XML 1.0 allows only #x9 | #xA | #xD | [#x20-#xD7FF] | [#xE000-#xFFFD] | [#x10000-#x10FFFF]
+// (a character reference like &#1; does not help: it is forbidden too). Anything else, NUL and
+// control characters included, is dropped, and bytes that are not UTF-8 become U+FFFD, so no
+// stored text can make the export unreadable.
+std::string xml_text(std::string_view in) {
+  std::string out;
+  out.reserve(in.size());
+  auto put = [&](char32_t c) {
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else if (c < 0x800) {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += static_cast<char>(0xE0 | (c >> 12));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else {
+      out += static_cast<char>(0xF0 | (c >> 18));
+      out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  };
+  auto allowed = [](char32_t c) {
+    return c == 0x9 || c == 0xA || c == 0xD || (c >= 0x20 && c <= 0xD7FF) || (c >= 0xE000 && c <= 0xFFFD) ||
+           (c >= 0x10000 && c <= 0x10FFFF);
+  };
+  for (std::size_t i = 0; i < in.size();) {
+    const auto b = static_cast<unsigned char>(in[i]);
+    std::size_t n = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    char32_t c = n == 1 ? b : n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
+    bool ok = n > 0 && i + n <= in.size();
+    for (std::size_t k = 1; ok && k < n; ++k) {
+      const auto cb = static_cast<unsigned char>(in[i + k]);
+      if ((cb & 0xC0) != 0x80) ok = false;
+      else c = (c << 6) | (cb & 0x3F);
+    }
+    // Overlong forms and surrogates are not UTF-8 either.
+    if (ok && ((n == 2 && c < 0x80) || (n == 3 && c < 0x800) || (n == 4 && c < 0x10000) || (c >= 0xD800 && c <= 0xDFFF)))
+      ok = false;
+    if (!ok) {
+      put(0xFFFD);
+      ++i;
+      continue;
+    }
+    if (allowed(c)) put(c);
+    i += n;
   }
   return out;
 }
@@ -104,7 +157,7 @@ class Builder {
       m.append_attribute("containerField") = "value";
       m.append_attribute("name") = name;
       std::string quoted = "\"";
-      for (char c : value) {
+      for (char c : xml_text(value)) {
         if (c == '"' || c == '\\') quoted += '\\';
         quoted += c;
       }
@@ -220,7 +273,7 @@ X3dDocument to_x3d(const Snapshot& snapshot, const X3dOptions& options) {
   auto meta = [&](const char* name, const std::string& content) {
     auto m = head.append_child("meta");
     m.append_attribute("name") = name;
-    m.append_attribute("content") = content.c_str();
+    m.append_attribute("content") = xml_text(content).c_str();
   };
   meta("title", options.title);
   meta("generator", "ActionPool world model");

@@ -22,14 +22,15 @@ std::string schema_fingerprint(const actionpool::test::PgTestDatabase& db) {
 TEST_CASE("migrations applied twice are a no-op") {
   actionpool::test::PgTestDatabase db("migrate_twice");
   auto first = wm::migrate(db.url()).value();
-  CHECK(first.applied == std::vector<std::string>{"001_world_model.sql", "002_learned_stats.sql", "003_execution_log.sql"});
-  CHECK(first.version == 3);
+  CHECK(first.applied == std::vector<std::string>{"001_world_model.sql", "002_learned_stats.sql", "003_execution_log.sql",
+                                                 "005_archive.sql"});
+  CHECK(first.version == 5);
   const std::string after_first = schema_fingerprint(db);
   auto second = wm::migrate(db.url()).value();
   CHECK(second.applied.empty());
-  CHECK(second.version == 3);
+  CHECK(second.version == 5);
   CHECK(schema_fingerprint(db) == after_first);
-  CHECK(db.scalar("SELECT count(*) FROM schema_migrations") == "3");
+  CHECK(db.scalar("SELECT count(*) FROM schema_migrations") == "4");
 }
 
 TEST_CASE("processes migrating at the same moment apply each migration exactly once") {
@@ -45,8 +46,8 @@ TEST_CASE("processes migrating at the same moment apply each migration exactly o
     });
   for (auto& t : threads) t.join();
   for (const auto& e : errors) CHECK_MESSAGE(e.empty(), e);
-  CHECK(applied[0] + applied[1] + applied[2] + applied[3] == 3);
-  CHECK(db.scalar("SELECT count(*) FROM schema_migrations") == "3");
+  CHECK(applied[0] + applied[1] + applied[2] + applied[3] == 4);
+  CHECK(db.scalar("SELECT count(*) FROM schema_migrations") == "4");
   CHECK(db.scalar("SELECT count(*) FROM objects") == "2");
 }
 

@@ -1,6 +1,8 @@
 // "Within r of a point" in world coordinates on 10,000 random objects, some under rotated
 // parents: exactly the brute-force set, nearest first, through the index.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -97,4 +99,76 @@ TEST_CASE("near-point query returns exactly the brute-force set on 10,000 random
   REQUIRE(!bad.ok());
   CHECK(bad.error().message == "near: the radius must be a finite number >= 0");
   CHECK(!f.model.near({std::nan(""), 0, 0}, 1).ok());
+}
+
+TEST_CASE("near() edges: an object 1 ulp inside the radius is found; a huge radius is clamped") {
+  WmFixture f("near_edges");
+  std::mt19937_64 rng(424242);
+  std::uniform_real_distribution<double> centre(-50, 50), radius(0.1, 5);
+  // Find cases where the largest x with (x - px)² <= r² lies beyond the rounded box corner px + r.
+  struct Case { double px, py, r, x; };
+  std::vector<Case> cases;
+  for (int i = 0; i < 20000 && cases.size() < 20; ++i) {
+    double px = centre(rng), py = centre(rng), r = radius(rng);
+    double corner = px + r, x = corner;
+    while ((std::nextafter(x, 1e9) - px) * (std::nextafter(x, 1e9) - px) <= r * r) x = std::nextafter(x, 1e9);
+    if (x > corner && (x - px) * (x - px) <= r * r) cases.push_back({px, py, r, x});
+  }
+  REQUIRE(cases.size() >= 1);
+  std::vector<wm::Object> objs;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    wm::Object o;
+    o.id = 100 + static_cast<wm::Id>(i);
+    o.node = wm::kWorldId;
+    o.place = wm::Pose{cases[i].x, cases[i].py, 0, 0, 0, 0};
+    objs.push_back(o);
+  }
+  REQUIRE(f.model.create_all(objs).ok());
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    auto got = f.model.near({cases[i].px, cases[i].py, 0}, cases[i].r).value();
+    bool found = std::any_of(got.begin(), got.end(), [&](const wm::Object& o) { return o.id == objs[i].id; });
+    CHECK_MESSAGE(found, "object at x = " << cases[i].x << " for centre " << cases[i].px << " radius " << cases[i].r);
+  }
+  for (double r : {1e300, std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity()}) {
+    auto all = f.model.near({0, 0, 0}, r);
+    REQUIRE_MESSAGE(all.ok(), all.error().message);
+    CHECK(all->size() == cases.size() + 1);  // and the robot
+  }
+}
+
+TEST_CASE("objects that stopped existing leave the answers and are archived") {
+  WmFixture f("near_gone");
+  auto a = f.make("there", wm::kWorldId, 1, 0);
+  auto b = f.make("gone", wm::kWorldId, 1.2, 0);
+  wm::ExistenceModel s{0.9, 0.1};
+  for (int i = 0; i < 12; ++i) {
+    wm::Observation miss;
+    miss.object = b.id;
+    miss.time = 1000 + i;
+    miss.detected = false;
+    miss.sensor = s;
+    REQUIRE(f.model.observe(miss).ok());
+  }
+  CHECK(f.model.get(b.id)->existence == doctest::Approx(0.001));
+  auto ids = [](const std::vector<wm::Object>& v) {
+    std::set<wm::Id> out;
+    for (const auto& o : v) out.insert(o.id);
+    return out;
+  };
+  CHECK(ids(f.model.near({1.1, 0, 0}, 0.5).value()) == std::set<wm::Id>{a.id});          // default 0.5
+  CHECK(ids(f.model.near({1.1, 0, 0}, 0.5, "", 0).value()) == std::set<wm::Id>{a.id, b.id});  // asked for all
+  CHECK(ids(f.model.by_class("object").value()) == std::set<wm::Id>{a.id});
+  CHECK(!f.model.near({1, 0, 0}, 1, "", 1.5).ok());
+
+  CHECK(f.model.archive().value() == 0);  // not long enough without evidence
+  f.clock = 2000;
+  const auto seq = f.model.sequence().value();
+  CHECK(f.model.archive().value() == 1);
+  CHECK(f.model.get(b.id).error().code == wm::ErrorCode::NotFound);
+  CHECK(f.model.get(a.id).ok());
+  CHECK(f.db.scalar("SELECT count(*) FROM objects_archive WHERE id = " + std::to_string(b.id)) == "1");
+  auto changes = f.model.changes_since(seq).value();
+  REQUIRE(changes.size() == 1);
+  CHECK(changes[0].object == b.id);
+  CHECK(changes[0].kind == wm::ChangeKind::Deleted);
 }

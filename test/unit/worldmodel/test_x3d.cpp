@@ -135,3 +135,56 @@ TEST_CASE("X3D with textures as files next to the document") {
   CHECK(bytes == jpeg);
   std::filesystem::remove_all(dir);
 }
+
+// XML 1.0's Char production, checked here on the decoded output (issue 14, point 7).
+namespace {
+bool xml10_chars_only(const std::string& s, std::string& why) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    std::size_t n = b < 0x80 ? 1 : b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC0 ? 2 : 0;
+    if (n == 0 || i + n > s.size()) { why = "bad UTF-8 at " + std::to_string(i); return false; }
+    std::uint32_t c = n == 1 ? b : n == 2 ? (b & 0x1F) : n == 3 ? (b & 0x0F) : (b & 0x07);
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto cb = static_cast<unsigned char>(s[i + k]);
+      if ((cb & 0xC0) != 0x80) { why = "bad UTF-8 at " + std::to_string(i); return false; }
+      c = (c << 6) | (cb & 0x3F);
+    }
+    bool ok = c == 0x9 || c == 0xA || c == 0xD || (c >= 0x20 && c <= 0xD7FF) || (c >= 0xE000 && c <= 0xFFFD) ||
+              (c >= 0x10000 && c <= 0x10FFFF);
+    if (!ok) { why = "character U+" + std::to_string(c) + " at " + std::to_string(i); return false; }
+    // A character reference to a forbidden character is forbidden too.
+    if (s.compare(i, 2, "&#") == 0) {
+      std::size_t end = s.find(';', i);
+      std::string ref = s.substr(i + 2, end - i - 2);
+      unsigned long v = ref[0] == 'x' ? std::stoul(ref.substr(1), nullptr, 16) : std::stoul(ref);
+      if (v < 0x20 && v != 0x9 && v != 0xA && v != 0xD) { why = "reference &#" + ref + ";"; return false; }
+    }
+    i += n;
+  }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("names with control characters, NUL or broken UTF-8 never make the export unreadable") {
+  wm::Snapshot snap;
+  wm::Object world;
+  world.id = 0;
+  world.node = 0;
+  wm::Object o;
+  o.id = 7;
+  o.node = 0;
+  o.name = std::string("cu\x01p\x1b[31m\0tab\there", 18) + "\xff\xfe" + "\xef\xbf\xbe" + "caf\xc3\xa9";
+  o.cls = "obj\x7f\x0c";
+  snap.objects = {world, o};
+  wm::X3dOptions opt;
+  opt.title = "title\x02";
+  auto doc = wm::to_x3d(snap, opt);
+  std::string why;
+  CHECK_MESSAGE(xml10_chars_only(doc.xml, why), why);
+  pugi::xml_document parsed;
+  REQUIRE(parsed.load_string(doc.xml.c_str()));
+  auto name = parsed.find_node([](pugi::xml_node n) { return std::string(n.attribute("name").value()) == "name"; });
+  REQUIRE(name);
+  // Forbidden characters are dropped, broken bytes replaced, the rest (é, tab) kept.
+  CHECK(std::string(name.attribute("value").value()) == "\"cup[31mtab\there\xef\xbf\xbd\xef\xbf\xbd" "caf\xc3\xa9\"");
+}

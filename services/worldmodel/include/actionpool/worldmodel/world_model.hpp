@@ -31,6 +31,12 @@ struct BatchResult {
   std::size_t out_of_order = 0;
 };
 
+// Query and archive defaults (issue 14, point 6).
+inline constexpr double kDefaultMinExistence = 0.5;  // near(), by_class(): more likely there than not
+inline constexpr double kArchiveExistence = 0.01;    // archive(): about ten misses in a row
+inline constexpr double kArchiveAge = 60;            // archive(): [s] without evidence
+inline constexpr double kMaxNearRadius = 1e100;      // [m] covers any world; keeps r² finite
+
 enum class RemoveMode {
   Refuse,   // an object with children is not removed
   Subtree,  // remove the object and everything below it
@@ -82,12 +88,21 @@ class WorldModel {
 
   // ---- queries (world coordinates) -----------------------------------------------------------
   Result<std::vector<Object>> by_name(std::string_view name);
-  Result<std::vector<Object>> by_class(std::string_view cls);
+  // Objects of a class that exist with probability at least min_existence (see near()).
+  Result<std::vector<Object>> by_class(std::string_view cls, double min_existence = kDefaultMinExistence);
   Result<std::vector<Object>> children(Id id);
   // Objects whose world position is within `radius` of `point`, nearest first; optionally of
   // one class. Index-backed (GiST on the maintained world position). The world (id 0) is the
-  // frame, not a thing at the origin: never in the result.
-  Result<std::vector<Object>> near(const Point3& point, double radius, std::string_view cls = {});
+  // frame, not a thing at the origin: never in the result. Only objects that exist with
+  // probability at least min_existence (default 0.5: more likely there than not) are answers;
+  // 0 gives every stored object. A radius beyond kMaxNearRadius is taken as kMaxNearRadius.
+  Result<std::vector<Object>> near(const Point3& point, double radius, std::string_view cls = {},
+                                   double min_existence = kDefaultMinExistence);
+  // Moves long-gone objects out of the model into the objects_archive table: existence at most
+  // max_existence, no evidence for min_age seconds (model clock), no children. Each leaves a
+  // Deleted change. Returns how many were archived. The model does not call it by itself: the
+  // process that owns the world model calls it now and then (e.g. every few seconds).
+  Result<std::size_t> archive(double max_existence = kArchiveExistence, double min_age = kArchiveAge);
   Result<std::int64_t> count();
 
   // ---- pictures (textures) ------------------------------------------------------------------
