@@ -25,7 +25,7 @@ void HumanDetectorCore::process(const hal::LaserScan& scan) {
     const double r = scan.ranges[static_cast<std::size_t>(i)];
     return !(std::isfinite(r) && r < scan.range_max && r < range - p_.occlusion_margin);
   };
-  tracker_.update(scan.stamp, legs_, visible);
+  tracker_.update(scan.stamp, legs_, visible, known_static_);
 }
 
 LaserHumanDetector::LaserHumanDetector(hal::Laser& laser, ObservationSink& sink, HumanDetectorParams params,

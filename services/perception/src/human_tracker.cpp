@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <Eigen/Dense>
 
@@ -17,6 +18,59 @@ struct Measurement {
   std::array<int, 2> legs;  // indices into legs_ (not ids); -1 = none
   bool pair = false;
 };
+
+// The pairs to give birth from: the set of disjoint pairs that explains the most legs, then the
+// tightest one. Taking the tightest pair first fails two people side by side (issue 14, point
+// 10): the inner legs of the two are as close as each one's own, and pairing them leaves the
+// outer legs too far apart for a second human. Exhaustive for the few pairs a scan has; greedy
+// beyond kMaxExact.
+std::vector<std::pair<double, std::size_t>> disjoint_pairs(const std::vector<std::pair<double, std::size_t>>& sorted,
+                                                           const std::vector<Measurement>& meas) {
+  constexpr std::size_t kMaxExact = 14;
+  auto legs_of = [&](std::size_t i) { return meas[sorted[i].second].legs; };
+  std::vector<std::size_t> best, cur;
+  double best_sum = 0, cur_sum = 0;
+  std::vector<int> used;
+  auto is_used = [&](int leg) { return std::find(used.begin(), used.end(), leg) != used.end(); };
+  std::function<void(std::size_t)> search = [&](std::size_t i) {
+    if (i == sorted.size()) {
+      if (cur.size() > best.size() || (cur.size() == best.size() && cur_sum < best_sum)) {
+        best = cur;
+        best_sum = cur_sum;
+      }
+      return;
+    }
+    if (cur.size() + (sorted.size() - i) < best.size()) return;  // cannot beat the best any more
+    const auto l = legs_of(i);
+    if (!is_used(l[0]) && !is_used(l[1])) {
+      used.push_back(l[0]);
+      used.push_back(l[1]);
+      cur.push_back(i);
+      cur_sum += sorted[i].first;
+      search(i + 1);
+      cur_sum -= sorted[i].first;
+      cur.pop_back();
+      used.resize(used.size() - 2);
+    }
+    search(i + 1);
+  };
+  if (sorted.size() > kMaxExact) return sorted;  // the caller skips pairs whose legs are taken
+  search(0);
+  std::vector<std::pair<double, std::size_t>> out;
+  for (std::size_t i : best) out.push_back(sorted[i]);
+  return out;
+}
+
+// Two legs of like width at a standing spacing (issue 14, point 9).
+bool standing_pair(const std::vector<LegTrack>& legs, const Measurement& me, const HumanTrackerParams& p) {
+  if (!me.pair) return false;
+  const auto& a = legs[static_cast<std::size_t>(me.legs[0])];
+  const auto& b = legs[static_cast<std::size_t>(me.legs[1])];
+  const double spacing = (a.position - b.position).norm();
+  const double wide = std::max(a.diameter, b.diameter), thin = std::min(a.diameter, b.diameter);
+  return spacing >= p.stand_min_spacing && spacing <= p.stand_max_spacing && thin > 0 &&
+         wide <= p.stand_max_width_ratio * thin;
+}
 
 }  // namespace
 
@@ -72,8 +126,13 @@ void HumanTracker::update_existence(HumanTrack& track, double l_human, double l_
   if (den > 0) track.existence = std::clamp(num / den, 0.001, 0.999);
 }
 
-void HumanTracker::update(double t, const std::vector<LegCandidate>& cands, const VisibilityFn& visible) {
+void HumanTracker::update(double t, const std::vector<LegCandidate>& all_cands, const VisibilityFn& visible,
+                          const StaticFn& known_static) {
   ended_.clear();
+  std::vector<LegCandidate> cands;
+  cands.reserve(all_cands.size());
+  for (const auto& c : all_cands)
+    if (!known_static || !known_static(c.centre)) cands.push_back(c);
   const double dt = have_t_ ? std::max(0.0, t - last_t_) : 0.0;
   last_t_ = t;
   have_t_ = true;
@@ -147,6 +206,8 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& cands, cons
       update_existence(tr, p_.p_overspeed_human, p_.p_clutter_moving);
     else if (tr.moved >= p_.motion_threshold && tr.legs_moved >= p_.leg_motion_threshold)
       update_existence(tr, p_.p_detect, p_.p_clutter_moving);
+    else if (p_.confirm_standing && standing_pair(legs_, me, p_))
+      update_existence(tr, p_.p_detect, p_.p_clutter_standing);
     else
       update_existence(tr, p_.p_detect, p_.p_clutter_static);
   }
@@ -165,6 +226,7 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& cands, cons
     free_pairs.emplace_back(spacing, m);
   }
   std::sort(free_pairs.begin(), free_pairs.end());
+  free_pairs = disjoint_pairs(free_pairs, meas);
   for (const auto& [spacing, m] : free_pairs) {
     const auto& me = meas[m];
     if (leg_used[static_cast<std::size_t>(me.legs[0])] || leg_used[static_cast<std::size_t>(me.legs[1])]) continue;

@@ -41,6 +41,12 @@ Run run_scenario(const std::vector<synth::Walker>& walkers, const synth::Scene& 
                  const std::function<hal::Pose2(double)>& robot_at, unsigned seed) {
   std::mt19937 rng(seed);
   HumanDetectorCore det;
+  // The furniture is on the robot's map (issue 14, point 8): a leg candidate on it is not a leg.
+  det.set_known_static([&clutter](const Eigen::Vector2d& p) {
+    for (const auto& c : clutter.circles)
+      if ((p - c.c).norm() <= c.r + 0.08) return true;
+    return false;
+  });
   synth::TrackingScorer scorer;
   Run run;
   for (int k = 0; k * 0.1 <= duration; ++k) {

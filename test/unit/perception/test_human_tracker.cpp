@@ -28,26 +28,53 @@ int confirmed(const HumanTracker& tr) {
 }
 }  // namespace
 
-TEST_CASE("a standing pair of legs stays tentative; once it walks it is confirmed") {
+TEST_CASE("a human standing still is confirmed within 1 s by two legs, spacing and persistence") {
+  // Issue 14, point 9: 0.55 m in front of the robot, both legs seen in every scan, never moving.
   HumanTracker tr;
   double t = 0;
-  for (int k = 0; k < 100; ++k, t += 0.1) tr.update(t, walker(2.0, 1.0, 0), always);
-  REQUIRE(tr.tracks().size() == 1);
-  CHECK_FALSE(tr.tracks()[0].confirmed);
-  CHECK(tr.tracks()[0].existence == doctest::Approx(tr.params().p_birth));  // seeing it is no evidence
-  double x = 2.0;
   int scans_to_confirm = -1;
-  for (int k = 0; k < 40; ++k, t += 0.1) {
-    x += 0.1;  // 1 m/s
-    tr.update(t, walker(x, 1.0, 1.0), always);
+  for (int k = 0; k < 150; ++k, t += 0.1) {
+    tr.update(t, walker(0.55, 0.0, 0), always);
     if (scans_to_confirm < 0 && confirmed(tr) == 1) scans_to_confirm = k + 1;
   }
-  MESSAGE("scans from starting to walk to confirmation: " << scans_to_confirm);
-  CHECK(scans_to_confirm > 0);
-  CHECK(scans_to_confirm <= 15);
+  MESSAGE("scans from first sight to confirmation of a standing human: " << scans_to_confirm);
+  CHECK(scans_to_confirm > 1);    // one scan is not enough
+  CHECK(scans_to_confirm <= 10);  // 1 s at 10 Hz
   REQUIRE(tr.tracks().size() == 1);
+  CHECK(tr.tracks()[0].existence > 0.9);
+  // When it walks off it stays the same confirmed track.
+  double x = 0.55;
+  for (int k = 0; k < 30; ++k, t += 0.1) {
+    x += 0.1;
+    tr.update(t, walker(x, 0.0, 1.0), always);
+  }
+  REQUIRE(tr.tracks().size() == 1);
+  CHECK(tr.tracks()[0].confirmed);
   CHECK(tr.tracks()[0].filter.velocity().x() == doctest::Approx(1.0).epsilon(0.2));
   CHECK(std::abs(tr.tracks()[0].filter.position().x() - x) < 0.1);
+}
+
+TEST_CASE("still leg-shaped posts the robot knows to be static are never a human") {
+  // Two table legs 0.25 m apart, as thick as legs: shape alone would make them a standing human.
+  const std::vector<LegCandidate> posts{leg(2.0, 1.125), leg(2.0, 0.875)};
+  const StaticFn on_map = [&](const Eigen::Vector2d& p) {
+    for (const auto& q : posts)
+      if ((p - q.centre).norm() < 0.1) return true;
+    return false;
+  };
+  HumanTracker known;
+  HumanTracker unknown;
+  for (int k = 0; k < 100; ++k) {
+    known.update(k * 0.1, posts, always, on_map);
+    unknown.update(k * 0.1, posts, always);
+  }
+  CHECK(known.tracks().empty());
+  CHECK(confirmed(unknown) == 1);  // what the map tells is what keeps them out
+  // Posts of unlike width, or too close together for two legs, do not confirm without the map.
+  HumanTracker unlike;
+  for (int k = 0; k < 100; ++k)
+    unlike.update(k * 0.1, {LegCandidate{{2.0, 1.125}, 0.08, 0.005, 8}, LegCandidate{{2.0, 0.875}, 0.2, 0.005, 8}}, always);
+  CHECK(confirmed(unlike) == 0);
 }
 
 TEST_CASE("one leg alone, or legs too far apart, make no human") {
@@ -117,4 +144,24 @@ TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast 
     if (in_view) CHECK(gone_for < 1.0);
     else CHECK(gone_for == doctest::Approx(tr.params().max_coast).epsilon(0.1));
   }
+}
+
+TEST_CASE("two people walking side by side 0.5 m apart are two tracks") {
+  // Issue 14, point 10: each one's legs 0.25 m apart, the inner legs of the two as close.
+  HumanTracker tr;
+  double x = 1.0;
+  int scans = 0, two = 0;
+  for (int k = 0; k < 100; ++k) {
+    x += 0.1;
+    auto legs = walker(x, 1.0, 1.0);
+    for (const auto& l : walker(x, 1.5, 1.0)) legs.push_back(l);
+    tr.update(k * 0.1, legs, always);
+    if (k >= 10) {  // after a second to confirm
+      ++scans;
+      two += confirmed(tr) == 2 ? 1 : 0;
+    }
+  }
+  const double share = static_cast<double>(two) / scans;
+  MESSAGE("side by side: two confirmed tracks in " << share * 100 << " % of scans");
+  CHECK(share >= 0.8);
 }

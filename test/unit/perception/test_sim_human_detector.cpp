@@ -3,6 +3,8 @@
 // scored against the simulator's ground truth.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 
@@ -80,6 +82,27 @@ bool segment_hits_box(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const 
   return false;
 }
 
+// The robot's map of static obstacles (issue 14, point 8): inside a furniture footprint or within
+// `margin` of its outline.
+bool on_furniture(const sim::World& w, const Eigen::Vector2d& p, double margin) {
+  for (const auto& obj : w.objects) {
+    if (!obj.obstacle) continue;
+    const auto fp = sim::footprint(obj);
+    bool inside = false;
+    double nearest = 1e9;
+    for (std::size_t i = 0, j = fp.size() - 1; i < fp.size(); j = i++) {
+      const Eigen::Vector2d a(fp[i].x, fp[i].y), b(fp[j].x, fp[j].y);
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+        inside = !inside;
+      const Eigen::Vector2d ab = b - a;
+      const double u = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+      nearest = std::min(nearest, (a + u * ab - p).norm());
+    }
+    if (inside || nearest <= margin) return true;
+  }
+  return false;
+}
+
 // A human is scored when the scanner plainly sees both legs: within range, in the field of view,
 // the line of sight to each leg free of furniture and of the other humans' legs.
 bool plainly_visible(const sim::Simulator& s, const sim::HumanState& h) {
@@ -121,6 +144,7 @@ SimRun run(bool humans, double duration, double omega, std::uint64_t seed) {
   sim::SimRobot robot(room_world(humans), params, loop);
   RecordingSink sink;
   LaserHumanDetector detector(*robot.laser(), sink);
+  detector.set_known_static([world = room_world(humans)](const Eigen::Vector2d& p) { return on_furniture(world, p, 0.08); });
   AttentionController attention(loop);
   REQUIRE(attention.add(detector).ok());
   REQUIRE(attention.demand("laser_human_detector", "EL human_entered").ok());

@@ -28,6 +28,10 @@ class HumanDetectorCore {
  public:
   explicit HumanDetectorCore(HumanDetectorParams params = {});
   void process(const hal::LaserScan& scan);
+  // What the robot knows to be static (the map's obstacles, the world model's furniture): leg
+  // candidates there are never humans. Without it, a still leg-shaped pair of posts can pass for a
+  // standing human.
+  void set_known_static(StaticFn known_static) { known_static_ = std::move(known_static); }
   void reset() { tracker_.reset(); }
   const HumanTracker& tracker() const { return tracker_; }
   const std::vector<LegCandidate>& last_legs() const { return legs_; }
@@ -37,12 +41,14 @@ class HumanDetectorCore {
   HumanDetectorParams p_;
   HumanTracker tracker_;
   std::vector<LegCandidate> legs_;
+  StaticFn known_static_;
 };
 
 class LaserHumanDetector final : public PerceptionAgent {
  public:
   LaserHumanDetector(hal::Laser& laser, ObservationSink& sink, HumanDetectorParams params = {}, double period = 0.1);
   const HumanDetectorCore& core() const { return core_; }
+  void set_known_static(StaticFn known_static) { core_.set_known_static(std::move(known_static)); }
   std::uint64_t scans() const { return scans_; }
   static std::string track_key(int track_id) { return "laser_humans/" + std::to_string(track_id); }
 

@@ -3,10 +3,12 @@
 // humans, and keep one track per human with a constant-velocity Kalman filter on position and
 // velocity and a Bayesian existence probability (is this track really a human?).
 //   Heuristics (thesis Ch. 7.1.2): a human has two legs; legs can not be too far from each other;
-//   the centre is between the legs; legs can move; a minimum distance between two humans; a
-//   maximum velocity. Static leg-like pairs (table legs) never gain evidence from being seen: only
-//   motion tells a human from furniture, so a human who has not moved since first seen stays
-//   tentative.
+//   the centre is between the legs; legs *can* move; a minimum distance between two humans; a
+//   maximum velocity. Motion is tested in the world frame (the scan's pose is the localised one),
+//   so a driving robot does not make furniture move. A human who stands still is confirmed by
+//   shape and persistence: two legs of like width at a standing spacing, seen scan after scan,
+//   where the map and the world model know no static obstacle (issue 14, points 8 and 9). What
+//   the robot knows to be static (known_static) is never a leg.
 // Track management: birth from an unexplained leg pair, confirmation when existence >= p_confirm,
 // deletion when existence < p_delete or nothing was seen for max_coast seconds.
 #include <array>
@@ -45,6 +47,13 @@ struct HumanTrackerParams {
   double p_delete = 0.1;
   double p_detect = 0.9;            // P(detected | human in view)
   double p_clutter_static = 0.9;    // P(detected | clutter), not moving: no evidence either way
+  // Standing humans: a still pair that looks like two legs (spacing and widths below) is evidence
+  // of a human where no known static obstacle is; clutter looks like that less often.
+  bool confirm_standing = true;
+  double stand_min_spacing = 0.12;  // [m] centre to centre: two legs side by side ...
+  double stand_max_spacing = 0.5;   // ... up to a wide stance
+  double stand_max_width_ratio = 1.6;  // wider leg / thinner leg
+  double p_clutter_standing = 0.4;  // P(a still, leg-shaped pair | clutter off the map)
   double p_clutter_moving = 0.2;    // P(detected and moving | clutter): spurious motion
   double p_clutter_miss = 0.3;      // P(missed | clutter track)
   double p_overspeed_human = 0.05;  // P(a human moves faster than max_speed)
@@ -79,12 +88,16 @@ struct HumanTrack {
 // Whether the scanner could have seen a human at a world position this scan (in range, in the
 // field of view, not occluded). A track that could not be seen is not penalised for a miss.
 using VisibilityFn = std::function<bool(const Eigen::Vector2d&)>;
+// Whether a known static obstacle (the map's occupied cells, the world model's furniture) is at a
+// world position: a leg candidate there is furniture, not a human.
+using StaticFn = std::function<bool(const Eigen::Vector2d&)>;
 
 class HumanTracker {
  public:
   explicit HumanTracker(HumanTrackerParams params = {});
 
-  void update(double t, const std::vector<LegCandidate>& legs, const VisibilityFn& visible);
+  void update(double t, const std::vector<LegCandidate>& legs, const VisibilityFn& visible,
+              const StaticFn& known_static = {});
   void reset();
 
   const std::vector<HumanTrack>& tracks() const { return tracks_; }
