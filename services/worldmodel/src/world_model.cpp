@@ -110,6 +110,73 @@ std::vector<Id> ancestors(pqxx::work& w, Id id) {
   return out;
 }
 
+// Objects with all their ancestors, as a write changes them. World poses are resolved through
+// this copy with the full pose covariance (geometry.hpp), so an observation sees the frames as the
+// observations before it in the batch left them (issue 14, point 1), and the correlations along
+// the tree survive (point 3).
+class WorkingTree {
+ public:
+  explicit WorkingTree(std::map<Id, Object> objects) : objs_(std::move(objects)) {}
+
+  Object* find(Id id) {
+    auto it = objs_.find(id);
+    return it == objs_.end() ? nullptr : &it->second;
+  }
+  const PoseCov& world(Id id) {
+    if (auto it = world_.find(id); it != world_.end()) return it->second;
+    PoseCov w;
+    if (id != kWorldId) {
+      const Object& o = objs_.at(id);
+      w = compose(world(o.node), o.place, local_cov(o.place_var));
+    }
+    return world_.emplace(id, w).first->second;
+  }
+  // `from`'s frame in `to`'s frame. Only the local poses on the path between them through their
+  // lowest common ancestor contribute: what is above it moves both alike.
+  PoseCov relative(Id to, Id from) {
+    std::vector<Id> up_to = path(to), up_from = path(from);
+    std::set<Id> on_to(up_to.begin(), up_to.end());
+    Id common = kWorldId;
+    for (Id id : up_from)
+      if (on_to.count(id)) {
+        common = id;
+        break;
+      }
+    PoseCov a = chain(common, to), b = chain(common, from);
+    return compose(inverse(a), b.pose, b.cov);
+  }
+  // An object changed: every memoised world pose may depend on it.
+  void touched() { world_.clear(); }
+
+ private:
+  std::vector<Id> path(Id id) {  // id, its parent, ..., the world
+    std::vector<Id> out{id};
+    while (id != kWorldId) {
+      id = objs_.at(id).node;
+      out.push_back(id);
+    }
+    return out;
+  }
+  PoseCov chain(Id ancestor, Id id) {
+    if (id == ancestor) return PoseCov{};
+    const Object& o = objs_.at(id);
+    return compose(chain(ancestor, o.node), o.place, local_cov(o.place_var));
+  }
+
+  std::map<Id, Object> objs_;
+  std::map<Id, PoseCov> world_;
+};
+
+std::map<Id, Object> lineage(pqxx::transaction_base& w, const std::vector<Id>& ids) {
+  std::map<Id, Object> out;
+  if (ids.empty()) return out;
+  for (const auto& row : w.exec_prepared("wm_lineage", id_array(ids))) {
+    Object o = parse_object(row);
+    out.emplace(o.id, std::move(o));
+  }
+  return out;
+}
+
 // Writes the objects (created ones inserted) and re-resolves the world frame of them and of
 // everything below them; every written object is recorded as a change.
 std::map<Id, Object> commit_objects(WriteTx& tx, std::map<Id, Object> objs, const std::set<Id>& created) {
@@ -126,20 +193,12 @@ std::map<Id, Object> commit_objects(WriteTx& tx, std::map<Id, Object> objs, cons
   std::vector<Id> outside;
   for (const auto& [id, o] : objs)
     if (id != kWorldId && !objs.count(o.node)) outside.push_back(o.node);
-  std::map<Id, WorldPose> fixed;
-  for (auto& [id, o] : load(tx.w, outside)) fixed.emplace(id, o.world);
-
-  std::set<Id> resolved;
-  std::function<const WorldPose&(Id)> world_of = [&](Id id) -> const WorldPose& {
-    if (auto f = fixed.find(id); f != fixed.end()) return f->second;
-    Object& o = objs.at(id);
-    if (resolved.insert(id).second)
-      o.world = id == kWorldId ? world_origin() : compose(world_of(o.node), o.place, o.place_var);
-    return o.world;
-  };
+  std::map<Id, Object> all = lineage(tx.w, outside);
+  for (const auto& [id, o] : objs) all.insert_or_assign(id, o);
+  WorkingTree tree(std::move(all));
   std::vector<Object> inserts, updates;
   for (auto& [id, o] : objs) {
-    world_of(id);
+    o.world = id == kWorldId ? world_origin() : to_world_pose(tree.world(id));
     (created.count(id) ? inserts : updates).push_back(o);
   }
   if (!inserts.empty())
@@ -189,21 +248,25 @@ Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
                  "WITH RECURSIVE d(id) AS (SELECT id FROM objects WHERE node = ANY($1::bigint[])"
                  " UNION SELECT o.id FROM objects o JOIN d ON o.node = d.id)"
                  " SELECT " + kObjectSelect + " FROM objects o JOIN d ON o.id = d.id");
+    conn.prepare("wm_lineage",
+                 "WITH RECURSIVE a(id, node) AS (SELECT id, node FROM objects WHERE id = ANY($1::bigint[])"
+                 " UNION SELECT o.id, o.node FROM objects o JOIN a ON o.id = a.node)"
+                 " SELECT " + kObjectSelect + " FROM objects o JOIN a ON o.id = a.id");
     conn.prepare("wm_update", "UPDATE objects o SET " + kObjectSetClause +
                                   " FROM json_populate_recordset(NULL::objects, $1::json) r WHERE o.id = r.id");
     // Candidates from the GiST index on point(world_x, world_y), then the exact sphere test.
     auto typed = [](std::string sql) {  // every parameter typed, so the operators resolve
-      for (const char* p : {"$1", "$2", "$3", "$4"})
+      for (const char* p : {"$1", "$2", "$3", "$4", "$6", "$7"})
         for (auto at = sql.find(p); at != std::string::npos; at = sql.find(p, at + 10))
           sql.replace(at, 2, std::string(p) + "::float8");
       return sql;
     };
     conn.prepare("wm_near", typed(
                  "SELECT " + kObjectSelect + " FROM objects o"
-                 " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $4, $2 - $4), point($1 + $4, $2 + $4))"
+                 " WHERE point(o.world_x, o.world_y) <@ box(point($1 - $6, $2 - $6), point($1 + $6, $2 + $6))"
                  " AND (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3) <= $4 * $4"
-                 " AND o.id <> 0 AND ($5::text = '' OR o.class = $5::text)"
+                 " AND o.id <> 0 AND ($5::text = '' OR o.class = $5::text) AND o.existence >= $7"
                  " ORDER BY (o.world_x - $1) * (o.world_x - $1) + (o.world_y - $2) * (o.world_y - $2)"
                  "   + (o.world_z - $3) * (o.world_z - $3), o.id"));
   } catch (const std::exception& e) {
@@ -380,11 +443,13 @@ Result<std::vector<Object>> WorldModel::by_name(std::string_view name) {
   });
 }
 
-Result<std::vector<Object>> WorldModel::by_class(std::string_view cls) {
+Result<std::vector<Object>> WorldModel::by_class(std::string_view cls, double min_existence) {
+  if (!(min_existence >= 0 && min_existence <= 1)) return invalid("by_class: min_existence must be in [0, 1]");
   return guard("finding objects by class", [&]() -> Result<std::vector<Object>> {
     pqxx::nontransaction w(*impl_->conn);
-    return parse_all(w.exec_params("SELECT " + kObjectSelect + " FROM objects o WHERE o.class = $1 ORDER BY o.id",
-                                   std::string(cls)));
+    return parse_all(w.exec_params("SELECT " + kObjectSelect +
+                                       " FROM objects o WHERE o.class = $1 AND o.existence >= $2 ORDER BY o.id",
+                                   std::string(cls), min_existence));
   });
 }
 
@@ -397,13 +462,38 @@ Result<std::vector<Object>> WorldModel::children(Id id) {
   });
 }
 
-Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std::string_view cls) {
+Result<std::vector<Object>> WorldModel::near(const Point3& p, double radius, std::string_view cls,
+                                             double min_existence) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
     return invalid("near: the point is not finite");
-  if (!std::isfinite(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
+  if (std::abs(p.x) > kMaxNearRadius || std::abs(p.y) > kMaxNearRadius || std::abs(p.z) > kMaxNearRadius)
+    return invalid("near: the point is more than 1e100 m from the origin");
+  if (std::isnan(radius) || radius < 0) return invalid("near: the radius must be a finite number >= 0");
+  if (!(min_existence >= 0 && min_existence <= 1)) return invalid("near: min_existence must be in [0, 1]");
+  radius = std::min(radius, kMaxNearRadius);  // +inf too: it covers every world, and r² stays finite
+  // The index box gets slack: its corners p ± r are rounded and could leave out an object the
+  // exact sphere test admits (1 ulp inside the radius). The sphere test decides.
+  const double box = radius * (1 + 1e-12) + 1e-12 * (1 + std::max(std::abs(p.x), std::abs(p.y)));
   return guard("finding objects near a point", [&]() -> Result<std::vector<Object>> {
     pqxx::nontransaction w(*impl_->conn);
-    return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls)));
+    return parse_all(w.exec_prepared("wm_near", p.x, p.y, p.z, radius, std::string(cls), box, min_existence));
+  });
+}
+
+Result<std::size_t> WorldModel::archive(double max_existence, double min_age) {
+  if (!(max_existence >= 0 && max_existence <= 1)) return invalid("archive: max_existence must be in [0, 1]");
+  if (!std::isfinite(min_age) || min_age < 0) return invalid("archive: min_age must be a finite number >= 0");
+  return guard("archiving objects", [&]() -> Result<std::size_t> {
+    WriteTx tx(*impl_->conn, true, impl_->opt.keep_changes);
+    auto gone = tx.w.exec_params(
+        "WITH gone AS (DELETE FROM objects o WHERE o.id > 1 AND o.existence <= $1 AND o.time <= $2"
+        "  AND NOT EXISTS (SELECT 1 FROM objects c WHERE c.node = o.id) RETURNING o.*)"
+        " INSERT INTO objects_archive (" + kObjectWriteColumns + ") SELECT " + kObjectWriteColumns +
+            " FROM gone RETURNING id, version",
+        max_existence, now() - min_age);
+    for (const auto& row : gone) tx.changed(row[0].as<Id>(), ChangeKind::Deleted, row[1].as<std::int64_t>() + 1);
+    tx.commit();
+    return gone.size();
   });
 }
 
@@ -466,15 +556,26 @@ Result<Picture> WorldModel::picture(Id id, PictureSide side) {
 
 namespace {
 
-struct FrameWorlds {
-  std::map<Id, WorldPose> world;
-  const WorldPose& at(Id id) const { return world.at(id); }
-};
+// Why an observation is not fused: it is older than the object's last evidence, and under a
+// motion model with process noise an old measurement is correlated with the prediction since
+// (fusing it as if independent would make the estimate over-confident). Counted in BatchResult.
+Error out_of_order(const Observation& obs, const Object& o) {
+  return make_error(ErrorCode::Conflict,
+                    "observation of object " + std::to_string(obs.object) + ": taken at t = " + std::to_string(obs.time) +
+                        ", before its last evidence at t = " + std::to_string(o.time) +
+                        " (out of order; with process noise it cannot be fused at its own time)");
+}
 
-// thesis §5.4: the model keeps the present; an observation first brings the stored estimate to
-// its own time (constant velocity, variance grown by the process noise), then the Gaussian
-// product with the measurement, turned into the parent's frame, gives the new estimate.
-void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const WorldModel::Options& opt) {
+bool carries_motion(const Observation& obs) { return obs.position || obs.heading || obs.velocity; }
+
+// thesis §5.4: the model keeps the present. An observation newer than the estimate first brings
+// the estimate to its own time (constant velocity, variance grown by the process noise). One
+// older than the estimate is brought forward instead: under a deterministic motion model
+// (process_noise = 0) a measurement of the state at t_obs is, through the known motion, a
+// measurement of the state at t_est (x_est = x_obs + v (t_est - t_obs)); with process noise it is
+// refused before apply() (out_of_order). The Gaussian product with the measurement, turned into
+// the parent's frame, gives the new estimate.
+void apply(Object& o, const Observation& obs, WorkingTree& tree, const WorldModel::Options& opt) {
   if (obs.detected) {
     double dt = obs.time - o.time;
     if (dt > 0) {
@@ -482,32 +583,36 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
       o.place_var.x += opt.process_noise * dt;
       o.place_var.y += opt.process_noise * dt;
       o.place_var.z += opt.process_noise * dt;
+      o.place_var.g = std::min(o.place_var.g + opt.heading_noise * dt, kUnknownAngleVariance);
     }
+    const double lag = dt < 0 ? -dt : 0;  // how far the measurement is brought forward
     Id frame = obs.position ? obs.position->frame : o.node;
-    bool same_frame = frame == o.node;
-    Eigen::Matrix3d r_in = Eigen::Matrix3d::Identity();  // measurement frame -> parent frame
-    double g_offset = 0, g_var = 0;
-    if (!same_frame) {
-      const WorldPose& fw = frames.at(frame);
-      const WorldPose& pw = frames.at(o.node);
-      r_in = world_rotation(pw).transpose() * world_rotation(fw);
-      g_offset = fw.pose.g - pw.pose.g;  // planar frames: headings add
-      g_var = fw.var_g;
-    }
+    // The measurement as a pose in its frame (the object upright in it, turned by the heading),
+    // then in the parent's frame with the uncertainty of every local pose between the two.
+    Pose mp;
+    Matrix6d mc = Matrix6d::Zero();
     if (obs.position) {
-      Gaussian3 m = obs.position->position;
-      if (!same_frame) {
-        const WorldPose& fw = frames.at(frame);
-        const WorldPose& pw = frames.at(o.node);
-        Eigen::Matrix3d mc = to_matrix(m.cov);
-        PoseVariance mv{mc(0, 0), mc(1, 1), mc(2, 2), 0, 0, 0, mc(0, 1), mc(0, 2), mc(1, 2)};
-        WorldPose mw = compose(fw, Pose{m.mean[0], m.mean[1], m.mean[2], 0, 0, 0}, mv);  // adds the frame's uncertainty
-        Eigen::Matrix3d rp = world_rotation(pw);
-        Eigen::Vector3d local = rp.transpose() * (Eigen::Vector3d(mw.pose.x, mw.pose.y, mw.pose.z) -
-                                                  Eigen::Vector3d(pw.pose.x, pw.pose.y, pw.pose.z));
-        m.mean = {local.x(), local.y(), local.z()};
-        m.cov = to_array(rp.transpose() * to_matrix(mw.position_cov) * rp);
-      }
+      const Gaussian3& g = obs.position->position;
+      mp.x = g.mean[0];
+      mp.y = g.mean[1];
+      mp.z = g.mean[2];
+      mc.topLeftCorner<3, 3>() = to_matrix(g.cov);
+    }
+    if (obs.heading) {
+      mp.g = obs.heading->mean;
+      mc(5, 5) = obs.heading->var;
+    }
+    PoseCov rel;  // the measurement frame in the parent's frame
+    PoseCov in_parent{mp, mc};
+    if (frame != o.node) {
+      rel = tree.relative(o.node, frame);
+      in_parent = compose(rel, mp, mc);
+    }
+    const Eigen::Matrix3d r_in = rotation(rel.pose.a, rel.pose.b, rel.pose.g);  // measurement frame -> parent frame
+    if (obs.position) {
+      Gaussian3 m{{in_parent.pose.x + o.speed.x * lag, in_parent.pose.y + o.speed.y * lag,
+                   in_parent.pose.z + o.speed.z * lag},
+                  to_array(in_parent.cov.topLeftCorner<3, 3>())};
       Gaussian3 prior{{o.place.x, o.place.y, o.place.z}, to_array(position_cov(o.place_var))};
       Gaussian3 post = fuse(prior, m);
       o.place.x = post.mean[0];
@@ -517,11 +622,11 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
     }
     if (obs.heading) {
       Gaussian1 post = fuse_angle({o.place.g, o.place_var.g},
-                                  {wrap_angle(obs.heading->mean + g_offset), obs.heading->var + g_var});
+                                  {wrap_angle(in_parent.pose.g + o.speed.g * lag), in_parent.cov(5, 5)});
       o.place.g = post.mean;
       o.place_var.g = post.var;
     }
-    if (obs.velocity) {
+    if (obs.velocity && lag == 0) {  // an older velocity is not the present one
       Eigen::Vector3d v = r_in * Eigen::Vector3d(obs.velocity->x, obs.velocity->y, obs.velocity->z);
       o.speed = Velocity{v.x(), v.y(), v.z(), obs.velocity->g};
     }
@@ -531,8 +636,8 @@ void apply(Object& o, const Observation& obs, const FrameWorlds& frames, const W
       o.size_var = post.var;
     }
     if (obs.colour) {
-      Gaussian1 post = fuse({o.colour, o.colour_var}, *obs.colour);
-      o.colour = std::clamp(post.mean, 0.0, 1.0);
+      Gaussian1 post = fuse_hue({o.colour, o.colour_var}, *obs.colour);
+      o.colour = post.mean;
       o.colour_var = post.var;
     }
     o.time = std::max(o.time, obs.time);
@@ -546,7 +651,7 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
   return guard("fusing observations", [&]() -> Result<BatchResult> {
     BatchResult result;
     std::vector<std::size_t> valid;
-    std::set<Id> targets;
+    std::set<Id> wanted;
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (auto e = validate(batch[i]); !e.ok()) {
         result.rejected.emplace_back(i, e.error());
@@ -558,50 +663,49 @@ Result<BatchResult> WorldModel::observe(std::span<const Observation> batch, bool
         continue;
       }
       valid.push_back(i);
-      targets.insert(batch[i].object);
+      wanted.insert(batch[i].object);
+      if (batch[i].position) wanted.insert(batch[i].position->frame);
     }
     if (valid.empty()) return result;
 
     WriteTx tx(*impl_->conn, durable, impl_->opt.keep_changes);
-    auto objs = load(tx.w, std::vector<Id>(targets.begin(), targets.end()));
-    // World poses of the measurement frames and the parents they are turned into.
-    std::set<Id> frame_ids;
-    for (std::size_t i : valid) {
-      const Observation& obs = batch[i];
-      auto it = objs.find(obs.object);
-      if (it == objs.end()) continue;
-      if (obs.position && obs.position->frame != it->second.node) {
-        frame_ids.insert(obs.position->frame);
-        frame_ids.insert(it->second.node);
-      }
-    }
-    FrameWorlds frames;
-    for (auto& [id, o] : load(tx.w, std::vector<Id>(frame_ids.begin(), frame_ids.end()))) frames.world[id] = o.world;
+    WorkingTree tree(lineage(tx.w, std::vector<Id>(wanted.begin(), wanted.end())));
+    const bool deterministic = impl_->opt.process_noise == 0 && impl_->opt.heading_noise == 0;
 
-    std::map<Id, Object> changed;
+    std::map<Id, std::int64_t> stored_version;  // of the objects the batch changed
     for (std::size_t i : valid) {
       const Observation& obs = batch[i];
-      auto it = objs.find(obs.object);
-      if (it == objs.end()) {
+      Object* o = tree.find(obs.object);
+      if (!o) {
         result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
                                                      ": the object does not exist"));
         continue;
       }
-      if (obs.position && obs.position->frame != it->second.node && !frames.world.count(obs.position->frame)) {
+      if (obs.position && obs.position->frame != o->node && !tree.find(obs.position->frame)) {
         result.rejected.emplace_back(i, invalid("observation of object " + std::to_string(obs.object) +
                                                      ": frame " + std::to_string(obs.position->frame) +
                                                      " does not exist"));
         continue;
       }
-      auto [c, fresh] = changed.try_emplace(obs.object, it->second);
-      if (fresh) c->second.version += 1;
-      apply(c->second, obs, frames, impl_->opt);
+      if (obs.detected && obs.time < o->time && carries_motion(obs) && !deterministic) {
+        result.rejected.emplace_back(i, out_of_order(obs, *o));
+        ++result.out_of_order;
+        continue;
+      }
+      stored_version.try_emplace(obs.object, o->version);
+      apply(*o, obs, tree, impl_->opt);
+      tree.touched();
       ++result.applied;
     }
-    for (auto& [id, o] : changed)
+    std::map<Id, Object> changed;
+    for (const auto& [id, version] : stored_version) {
+      Object o = *tree.find(id);
+      o.version = version + 1;
       if (auto e = validate(o); !e.ok())  // cannot happen with valid inputs; never write a bad row
         return make_error(ErrorCode::InvalidArgument, "fusing observations of object " + std::to_string(id) +
                                                           " gave an invalid object: " + e.error().message);
+      changed.emplace(id, std::move(o));
+    }
     if (!changed.empty()) commit_objects(tx, std::move(changed), {});
     tx.commit();
     std::sort(result.rejected.begin(), result.rejected.end(),

@@ -26,7 +26,16 @@ namespace actionpool::worldmodel {
 struct BatchResult {
   std::size_t applied = 0;
   std::vector<std::pair<std::size_t, Error>> rejected;  // index in the batch, why
+  // Of the rejected: older than the object's last evidence while the model has process noise
+  // (ErrorCode::Conflict, "out of order"); see observe().
+  std::size_t out_of_order = 0;
 };
+
+// Query and archive defaults (issue 14, point 6).
+inline constexpr double kDefaultMinExistence = 0.5;  // near(), by_class(): more likely there than not
+inline constexpr double kArchiveExistence = 0.01;    // archive(): about ten misses in a row
+inline constexpr double kArchiveAge = 60;            // archive(): [s] without evidence
+inline constexpr double kMaxNearRadius = 1e100;      // [m] covers any world; keeps r² finite
 
 enum class RemoveMode {
   Refuse,   // an object with children is not removed
@@ -40,7 +49,13 @@ class WorldModel {
     // empty. Simulations pass the robot Clock.
     std::function<double()> clock;
     std::size_t max_picture_bytes = kMaxPictureBytes;
-    double process_noise = 0;     // [m²/s] growth of position variance before fusing, per second
+    // The constant-velocity model's process noise: how fast the variances of an estimate grow
+    // with its age, when an observation brings it to its own time and when a reader extrapolates
+    // (WorldModelAccess). 0 (the default) says the world is static between observations.
+    // Velocities are not estimated here: an observation's velocity replaces the stored one, so
+    // only agents that track motion (the human tracker) set one; without, the object stands.
+    double process_noise = 0;     // [m²/s] position variance, per axis
+    double heading_noise = 0;     // [rad²/s] heading (g) variance
     double existence_floor = 1e-3;
     bool migrate = true;          // apply db/migrations on open (idempotent)
     // Change records kept for readers that fall behind; older ones are pruned as writes go on
@@ -73,12 +88,21 @@ class WorldModel {
 
   // ---- queries (world coordinates) -----------------------------------------------------------
   Result<std::vector<Object>> by_name(std::string_view name);
-  Result<std::vector<Object>> by_class(std::string_view cls);
+  // Objects of a class that exist with probability at least min_existence (see near()).
+  Result<std::vector<Object>> by_class(std::string_view cls, double min_existence = kDefaultMinExistence);
   Result<std::vector<Object>> children(Id id);
   // Objects whose world position is within `radius` of `point`, nearest first; optionally of
   // one class. Index-backed (GiST on the maintained world position). The world (id 0) is the
-  // frame, not a thing at the origin: never in the result.
-  Result<std::vector<Object>> near(const Point3& point, double radius, std::string_view cls = {});
+  // frame, not a thing at the origin: never in the result. Only objects that exist with
+  // probability at least min_existence (default 0.5: more likely there than not) are answers;
+  // 0 gives every stored object. A radius beyond kMaxNearRadius is taken as kMaxNearRadius.
+  Result<std::vector<Object>> near(const Point3& point, double radius, std::string_view cls = {},
+                                   double min_existence = kDefaultMinExistence);
+  // Moves long-gone objects out of the model into the objects_archive table: existence at most
+  // max_existence, no evidence for min_age seconds (model clock), no children. Each leaves a
+  // Deleted change. Returns how many were archived. The model does not call it by itself: the
+  // process that owns the world model calls it now and then (e.g. every few seconds).
+  Result<std::size_t> archive(double max_existence = kArchiveExistence, double min_age = kArchiveAge);
   Result<std::int64_t> count();
 
   // ---- pictures (textures) ------------------------------------------------------------------
@@ -89,8 +113,13 @@ class WorldModel {
   // ---- observations ---------------------------------------------------------------------------
   // Fuses one observation (see observation.hpp) and commits durably.
   Result<Object> observe(const Observation& observation);
-  // Fuses many in one transaction. Observations that are invalid or name an unknown object are
-  // refused one by one (the rest is applied). durable = false commits without waiting for the
+  // Fuses many in one transaction, in order: each observation sees the objects (frames too) as
+  // the ones before it in the batch left them, so a batch gives exactly the result of its
+  // observations applied one by one. An observation older than the object's last evidence is
+  // brought forward with the object's velocity when process_noise is 0 (exact for that model);
+  // with process noise it is refused as out of order (counted in BatchResult::out_of_order).
+  // Observations that are invalid or name an unknown object are refused one by one (the rest
+  // is applied). durable = false commits without waiting for the
   // WAL flush: a crash may lose the last few hundred milliseconds of observations, never
   // consistency. Operator edits, statistics and the log always commit durably.
   Result<BatchResult> observe(std::span<const Observation> batch, bool durable = true);
