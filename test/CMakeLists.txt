@@ -69,6 +69,11 @@ add_executable(runtime_test_peer support/runtime/runtime_test_peer.cpp)
 target_link_libraries(runtime_test_peer PRIVATE actionpool::runtime actionpool::warnings)
 target_include_directories(runtime_test_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/runtime)
 
+# A stand-in service process (the service contract, a key-value service) for the launcher's tests.
+add_executable(actionpool_standin support/launcher/standin_service.cpp)
+target_link_libraries(actionpool_standin PRIVATE actionpool::launcher actionpool::runtime actionpool::warnings)
+target_include_directories(actionpool_standin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/runtime)
+
 if(ACTIONPOOL_BUILD_TESTS)
   add_subdirectory(unit)
   add_subdirectory(service)

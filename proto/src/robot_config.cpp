@@ -76,8 +76,11 @@ Loaded<RobotConfig> parse_robot_config(std::string_view xml, const std::string& 
   };
   RobotConfig c;
   c.folder = folder;
-  known(root, {"name", "time_scale"});
+  known(root, {"name", "time_scale", "folder"});
   c.name = root.attribute("name").value();
+  // A copy written elsewhere (the launcher's resolved config in its run directory) names the
+  // original's folder, so its relative paths keep their meaning.
+  if (auto a = root.attribute("folder")) c.folder = a.value();
   if (c.name.empty()) d.error(label, line(root.offset_debug()), "<Robot> needs a name");
   if (auto a = root.attribute("time_scale")) {
     std::string_view v = a.value();
