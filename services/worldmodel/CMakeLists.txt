@@ -33,3 +33,4 @@ actionpool_library(worldmodel
                opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 target_include_directories(actionpool_worldmodel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(actionpool_worldmodel SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_subdirectory(service)

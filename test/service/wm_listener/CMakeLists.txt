@@ -1,0 +1,10 @@
+# The worldmodel, listener and perception services as real processes over ipc:// in a per-test
+# directory, on the private PostgreSQL (test/support/pg_cluster.hpp).
+find_package(cppzmq REQUIRED)
+actionpool_test_folder(service PG LIBS actionpool::runtime actionpool::worldmodel cppzmq OUT _svc_tests)
+foreach(_t ${_svc_tests})
+  target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/test/support/runtime ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${_t} PRIVATE ACTIONPOOL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(${_t} actionpool-worldmodel)
+  set_tests_properties(${_t} PROPERTIES TIMEOUT 120 LABELS service)
+endforeach()
