@@ -19,3 +19,4 @@ if(TARGET actionpool::worldmodel AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/worl
     PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
   target_include_directories(actionpool_perception_worldmodel SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()
+add_subdirectory(service)

@@ -5,6 +5,6 @@ actionpool_test_folder(service PG LIBS actionpool::runtime actionpool::worldmode
 foreach(_t ${_svc_tests})
   target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/test/support/runtime ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${_t} PRIVATE ACTIONPOOL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  add_dependencies(${_t} actionpool-worldmodel actionpool-listener)
+  add_dependencies(${_t} actionpool-worldmodel actionpool-listener actionpool-perception)
   set_tests_properties(${_t} PROPERTIES TIMEOUT 120 LABELS service)
 endforeach()
