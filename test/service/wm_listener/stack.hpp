@@ -1,14 +1,14 @@
 #pragma once
 // The worldmodel / listener / perception services as real processes for tests: a robot config in
 // a per-test temporary directory with ipc:// endpoints (no ports to race for), each service
-// started with --robot and waited for until it prints `ready <node> <requests> <events>`.
+// started with --robot and waited for until it prints `ready <node> <requests> <events>`
+// (a service that does not is a std::runtime_error: a failed test, or a failed benchmark).
 // (S3's test/support/service_stack.hpp takes this over once it lands.)
-#include <doctest/doctest.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -83,11 +83,11 @@ class Service {
     env.emplace_back("ACTIONPOOL_LOG_LEVEL", "warn");
     process_ = std::make_unique<ChildProcess>(std::string(ACTIONPOOL_BIN_DIR) + "/" + binary, args, env);
     auto line = process_->read_line(30);
-    REQUIRE_MESSAGE(line.has_value(), binary << " did not print its ready line");
+    if (!line) throw std::runtime_error(binary + " did not print its ready line within 30 s");
     std::istringstream in(*line);
     std::string word;
     in >> word >> node_ >> endpoints_.requests >> endpoints_.events;
-    REQUIRE_MESSAGE(word == "ready", binary << " printed '" << *line << "' instead of its ready line");
+    if (word != "ready") throw std::runtime_error(binary + " printed '" + *line + "' instead of its ready line");
   }
   const std::string& node() const { return node_; }
   const Endpoints& endpoints() const { return endpoints_; }
