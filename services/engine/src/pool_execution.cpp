@@ -170,6 +170,7 @@ void PoolImpl::finish_completed(Id id) {
   PoolAction* a = find(id);
   if (!a) return;
   set_status(*a, ActionStatus::Waiting);  // no longer running; erased below
+  count_zero_time_end();
   TaskState& task = *a->task;
   notify_origin(task, RemoteNotice::Kind::Completed, id);
   // OR alternatives of the same set go with it (thesis §5.6), the running one by its abort stage.
@@ -227,13 +228,13 @@ Id PoolImpl::end(End how) {
   ++exec_gen_;
   if (how != End::Completed) undo_interactions(applied);
   if (a) set_status(*a, ActionStatus::Waiting);
-  count_zero_time_end();
   return id;
 }
 
-// Issue 7, point 9: Actions that take no time and need no travel would let a periodic Task loop
-// at one instant forever. After zero_time_budget ends in a row without robot time passing, the
-// next selection waits zero_time_yield seconds (schedule_selection reads zero_time_ends_).
+// Issue 7, point 9: Actions that take no time and need no travel (or unmonitored sends) would let
+// a periodic Task loop at one instant forever. After zero_time_budget completions in a row without
+// robot time passing, the next selection waits zero_time_yield seconds (schedule_selection reads
+// zero_time_ends_), as the interpreter yields after 256 zero-time transitions.
 void PoolImpl::count_zero_time_end() {
   const double now = loop_.now();
   if (now == last_end_at_) {

@@ -116,7 +116,7 @@ void PoolImpl::select() {
                           : T.lambda;
     a.terms_selection = selection_count_;
     a.terms_index = static_cast<std::uint32_t>(k);
-    if (a.target->object_id && T.reachable == a.unreachable_noted) note_unreachable(a, T.reachable);
+    if (T.reachable == a.unreachable_noted && a.target->object_id) note_unreachable(a, T.reachable);
     if (!T.reachable) {
       unreachable = true;
       continue;

@@ -51,9 +51,9 @@ struct PoolConfig {
   // While an Action waits for a target it cannot reach (an unknown world-model object), selection
   // runs again every recheck_interval seconds of robot time, so it moves once the object appears.
   double recheck_interval = 1.0;
-  // Zero-time guard (issue 7): after zero_time_budget Action ends in a row without robot time
+  // Zero-time guard (issue 7): after zero_time_budget completions in a row without robot time
   // passing, the next selection waits zero_time_yield seconds, so the clock and other work move.
-  int zero_time_budget = 1000;
+  int zero_time_budget = 256;
   double zero_time_yield = 1e-3;
 };
 
