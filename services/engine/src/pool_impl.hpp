@@ -185,6 +185,8 @@ class PoolImpl {
   // remote Actions (pool_remote.cpp)
   static bool sent_directly(const PoolAction& a);  // unmonitored / monitored: sent when their set opens
   void dispatch_sends();
+  void send(PoolAction& a, std::function<bool(const PoolAction*)> wanted, bool take_back_unwanted,
+            std::function<void(PoolAction&)> accepted);
   void send_direct(PoolAction& a);
   RemoteRequest make_request(const PoolAction& a) const;
   void send_mutual(PoolAction& a);

@@ -57,29 +57,26 @@ void PoolImpl::dispatch_sends() {
   }
 }
 
-void PoolImpl::send_direct(PoolAction& a) {
+// Sends a's remote Action. When the other pool answers: if `wanted` says the Action no longer
+// waits for it (removed, interrupted), an accepted one is taken back there if take_back_unwanted;
+// a refusal is the Action's error; else its remote id is kept and `accepted` goes on.
+void PoolImpl::send(PoolAction& a, std::function<bool(const PoolAction*)> wanted, bool take_back_unwanted,
+                    std::function<void(PoolAction&)> accepted) {
   if (!remote_) {
     handle_error(a.id, make_error(ErrorCode::Unavailable,
                                   "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
                                   "pool " + config_.name));
     return;
   }
-  TaskState& task = *a.task;
-  if (!task.focused) {  // sending is starting it (thesis §5.2 focus)
-    task.focused = true;
-    if (config_.focus_bonus != 0)
-      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, number(task.priority(config_.focus_bonus)));
-  }
-  set_status(a, ActionStatus::Sending);
   const Id id = a.id;
-  const proto::RemoteKind kind = a.remote;
   const std::string pool = a.remote_pool;
   std::weak_ptr<bool> alive = alive_;
-  remote_->send(make_request(a), [this, id, kind, pool, alive](Result<Id> r) {
+  remote_->send(make_request(a), [this, id, pool, alive, wanted = std::move(wanted), take_back_unwanted,
+                                  accepted = std::move(accepted)](Result<Id> r) {
     if (auto l = alive.lock(); !l || !*l) return;
     PoolAction* sa = find(id);
-    if (!sa || sa->status != ActionStatus::Sending) {  // removed meanwhile: take a monitored one back
-      if (r.ok() && remote_ && kind == proto::RemoteKind::Monitored) remote_->remove(pool, r.value());
+    if (!wanted(sa)) {
+      if (r.ok() && remote_ && take_back_unwanted) remote_->remove(pool, r.value());
       return;
     }
     if (!r.ok()) {
@@ -88,20 +85,34 @@ void PoolImpl::send_direct(PoolAction& a) {
     }
     sa->remote_id = r.value();
     emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name, "to pool " + pool + " as Action " + std::to_string(sa->remote_id));
-    if (kind == proto::RemoteKind::Unmonitored) {
-      // Sent and forgotten: an accepted send is done, even if its Task was paused meanwhile (issue
-      // 12, point 2); it is never sent again.
-      finish_completed(id);
-      return;
-    }
-    if (sa->task->paused) {  // paused while being sent: taken back, sent again on resume
-      take_back(*sa, "task paused");
-      return;
-    }
-    // Monitored: a placeholder stays until the remote Action completes; it holds the wall but does
-    // not compete for this resource.
-    set_status(*sa, ActionStatus::RemotePending);
+    accepted(*sa);
   });
+}
+
+void PoolImpl::send_direct(PoolAction& a) {
+  TaskState& task = *a.task;
+  if (!task.focused) {  // sending is starting it (thesis §5.2 focus)
+    task.focused = true;
+    if (config_.focus_bonus != 0)
+      emit(EventKind::PriorityChanged, task.id, 0, task.def->name, number(task.priority(config_.focus_bonus)));
+  }
+  set_status(a, ActionStatus::Sending);
+  const bool monitored = a.remote == proto::RemoteKind::Monitored;
+  // Removed meanwhile: a monitored one is taken back, an unmonitored one stays there (forgotten).
+  send(a, [](const PoolAction* sa) { return sa && sa->status == ActionStatus::Sending; }, monitored,
+       [this, monitored](PoolAction& sa) {
+         if (!monitored) {
+           // Sent and forgotten: an accepted send is done, even if its Task was paused meanwhile
+           // (issue 12, point 2); it is never sent again.
+           finish_completed(sa.id);
+         } else if (sa.task->paused) {  // paused while being sent: taken back, sent again on resume
+           take_back(sa, "task paused");
+         } else {
+           // A placeholder stays until the remote Action completes; it holds the wall but does
+           // not compete for this resource.
+           set_status(sa, ActionStatus::RemotePending);
+         }
+       });
 }
 
 // A monitored Action of a Task that is paused: aborted in the other pool (removed there, so its
@@ -114,33 +125,12 @@ void PoolImpl::take_back(PoolAction& a, const std::string& why) {
 }
 
 // A mutual original sends its remote Action once it holds this resource; it stays running until
-// the remote one ends.
+// the remote one ends. Interrupted or removed meanwhile, the remote one is taken back.
 void PoolImpl::send_mutual(PoolAction& a) {
-  if (!remote_) {
-    handle_error(a.id, make_error(ErrorCode::Unavailable,
-                                  "no remote port: cannot send Action '" + a.def->name + "' to pool '" + a.remote_pool + "'",
-                                  "pool " + config_.name));
-    return;
-  }
   const std::uint64_t gen = exec_->gen;
   const Id id = a.id;
-  const std::string pool = a.remote_pool;
-  std::weak_ptr<bool> alive = alive_;
-  remote_->send(make_request(a), [this, gen, id, pool, alive](Result<Id> r) {
-    if (auto l = alive.lock(); !l || !*l) return;
-    PoolAction* sa = find(id);
-    const bool current = exec_ && exec_->gen == gen && exec_->action == id;
-    if (!sa || !current) {  // interrupted or removed meanwhile: take the remote one back
-      if (r.ok() && remote_) remote_->remove(pool, r.value());
-      return;
-    }
-    if (!r.ok()) {
-      handle_error(id, r.error());
-      return;
-    }
-    sa->remote_id = r.value();
-    emit(EventKind::RemoteSent, sa->task->id, id, sa->def->name, "to pool " + pool + " as Action " + std::to_string(sa->remote_id));
-  });
+  send(a, [this, gen, id](const PoolAction* sa) { return sa && exec_ && exec_->gen == gen && exec_->action == id; }, true,
+       [](PoolAction&) {});
 }
 
 Result<Id> PoolImpl::accept_remote(const RemoteRequest& req) {

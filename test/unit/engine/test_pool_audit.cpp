@@ -9,6 +9,7 @@
 #include <map>
 
 #include "engine/fixtures.hpp"
+#include "engine/map_locator.hpp"
 
 using namespace actionpool;
 using namespace actionpool::test;
@@ -20,15 +21,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct MapLocator final : hal::ObjectLocator {
-  std::map<proto::Id, hal::ObjectPose> poses;
-  std::optional<hal::ObjectPose> locate(proto::Id id) const override {
-    auto it = poses.find(id);
-    if (it == poses.end()) return std::nullopt;
-    return it->second;
-  }
-};
 
 // An EL port whose listener refuses to start an EL of kind "no_such_kind".
 class RefusingElPort final : public engine::ElPort {

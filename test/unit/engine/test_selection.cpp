@@ -6,6 +6,7 @@
 #include <map>
 
 #include "engine/fixtures.hpp"
+#include "engine/map_locator.hpp"
 
 using namespace actionpool;
 using namespace actionpool::test;
@@ -234,17 +235,6 @@ TEST_CASE("one estimate_batch call per selection over all candidates") {
   CHECK(f.resource.calls.batches == 1);
   CHECK(f.resource.calls.batch_size == 5);
 }
-
-namespace {
-struct MapLocator final : hal::ObjectLocator {
-  std::map<proto::Id, hal::ObjectPose> poses;
-  std::optional<hal::ObjectPose> locate(proto::Id id) const override {
-    auto it = poses.find(id);
-    if (it == poses.end()) return std::nullopt;
-    return it->second;
-  }
-};
-}  // namespace
 
 TEST_CASE("object targets are resolved by the resource; objectID=1 needs no reservation; unknown objects are skipped") {
   MapLocator loc;
