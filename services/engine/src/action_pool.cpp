@@ -350,6 +350,7 @@ Result<Id> PoolImpl::insert_action(TaskState& task, std::shared_ptr<const proto:
   // where it is; objectID=1 never needs a context switch.
   h.no_estimate = a->target.is_self() || a->remote != proto::RemoteKind::None;
   h.direct = sent_directly(*a);
+  if (h.direct) ++direct_count_;
   hot_.push_back(h);
   actions_.push_back(std::move(a));
   ++task.live;
@@ -468,6 +469,7 @@ void PoolImpl::erase_action(Id id, EventKind why, const std::string& detail) {
   clear_unreachable(id);
   it = index_.find(id);
   const std::size_t pos = it->second;
+  if (hot_[pos].direct) --direct_count_;
   std::unique_ptr<PoolAction> a = std::move(actions_[pos]);
   if (pos + 1 != actions_.size()) {
     actions_[pos] = std::move(actions_.back());

@@ -226,6 +226,7 @@ class PoolImpl {
   std::mt19937_64 rng_;
   std::vector<ErrorRecord> errors_;
   ElBook el_book_;                    // running ELs by (Task, EL_ID)
+  std::size_t direct_count_ = 0;      // Actions with Hot::direct: dispatch_sends skips its pass at 0
   std::deque<Id> finished_;           // finished Tasks still kept, oldest first
   int zero_time_ends_ = 0;            // Action ends in a row without robot time passing
   double last_end_at_ = -1;

@@ -47,7 +47,7 @@ void PoolImpl::notify_origin(TaskState& task, RemoteNotice::Kind kind, Id action
 // Unmonitored and monitored Actions of unpaused Tasks go out as soon as they are in the pool (their
 // set opened, or they were added on their own), and again after a retry or a resume.
 void PoolImpl::dispatch_sends() {
-  if (paused_) return;
+  if (paused_ || direct_count_ == 0) return;
   std::vector<Id> ids;
   for (const Hot& h : hot_)
     if (h.direct && h.status == ActionStatus::Waiting && !h.task->paused) ids.push_back(h.id);
@@ -151,7 +151,10 @@ Result<Id> PoolImpl::accept_remote(const RemoteRequest& req) {
   if (r.ok() && req.kind == proto::RemoteKind::Mutual)
     if (PoolAction* a = find(r.value()); a && a->remote != proto::RemoteKind::None) {
       a->remote = proto::RemoteKind::Mutual;
-      hot_[index_.at(a->id)].direct = false;  // selected and held here like any mutual original
+      if (Hot& h = hot_[index_.at(a->id)]; h.direct) {  // selected and held here like any mutual original
+        h.direct = false;
+        --direct_count_;
+      }
     }
   return r;
 }
