@@ -10,7 +10,8 @@
 file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 actionpool_library(cli
   SOURCES ${_cli_src}
-  PUBLIC_DEPS actionpool::proto)
+  PUBLIC_DEPS actionpool::proto
+  PRIVATE_DEPS actionpool::engine actionpool::utasks)
 
 file(GLOB _cli_cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(actionpool main.cpp ${_cli_cmds})

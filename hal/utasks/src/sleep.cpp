@@ -39,7 +39,7 @@ void register_sleep(hal::UTaskRegistry& registry) {
   registry.add({"Sleep",
                 "",
                 "non-busy wait for the given time; pause freezes the remaining time",
-                {{"sleepTime", proto::ValueType::Double, true, "time to sleep [s]"}},
+                {{"sleepTime", proto::ValueType::Double, true, "time to sleep [s], not negative", 0.0}},
                 {}},
                [] { return std::make_unique<Sleep>(); });
 }

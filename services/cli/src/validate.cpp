@@ -5,6 +5,10 @@
 #include <variant>
 
 #include "actionpool/cli/command.hpp"
+#include "actionpool/engine/check.hpp"
+#include "actionpool/engine/worktask_source.hpp"
+#include "actionpool/utasks/basic_utasks.hpp"
+#include "actionpool/utasks/hal_utasks.hpp"
 
 namespace actionpool::cli {
 
@@ -30,6 +34,17 @@ std::vector<std::filesystem::path> expand(std::span<const std::filesystem::path>
   return files;
 }
 
+// What the engine refuses beyond the loader (engine/check.hpp), as diagnostics.
+void add_problems(const std::vector<engine::Problem>& problems, const std::string& fallback_file,
+                  proto::Diagnostics& diagnostics) {
+  for (const engine::Problem& p : problems) {
+    std::string message = p.error.message;
+    // Inside a workTask, say where: the problem is reported at the node that calls it.
+    if (p.error.source.find(" > ") != std::string::npos) message = p.error.source + ": " + message;
+    diagnostics.error(p.file.empty() ? fallback_file : p.file, p.line, std::move(message));
+  }
+}
+
 }  // namespace
 
 int validate_files(std::span<const std::filesystem::path> paths, const proto::Library& library,
@@ -37,6 +52,12 @@ int validate_files(std::span<const std::filesystem::path> paths, const proto::Li
   const std::vector<std::filesystem::path> files = expand(paths);
   std::set<std::string> printed;  // an Action named by several Tasks reports its problems once
   std::size_t valid = 0, errors = 0, warnings = 0;
+  // The uTasks every robot registers and the library's workTasks: what the pool's interpreter uses.
+  hal::UTaskRegistry utasks;
+  utasks::register_basic_utasks(utasks);
+  utasks::register_hal_utasks(utasks);
+  const engine::LibraryWorkTaskSource worktasks(library);
+  const engine::CheckContext engine_checks{utasks, &worktasks};
   for (const std::filesystem::path& file : files) {
     proto::Loaded<proto::Document> loaded = proto::load_document(file);
     proto::Diagnostics diagnostics = std::move(loaded.diagnostics);
@@ -46,8 +67,19 @@ int validate_files(std::span<const std::filesystem::path> paths, const proto::Li
             using T = std::decay_t<decltype(doc)>;
             if constexpr (std::is_same_v<T, proto::Plan>) {
               proto::check_worktasks(doc, file.string(), library, diagnostics);
+              if (diagnostics.has_errors()) return;
+              proto::Action holder;  // a workTask is checked as the aPlan of an Action
+              holder.plan = doc;
+              holder.source_file = file.string();
+              add_problems(engine::check_action(holder, {}, engine_checks), file.string(), diagnostics);
             } else {
               proto::resolve(doc, library, diagnostics);
+              if (diagnostics.has_errors()) return;  // the engine's checks need what resolve loads
+              if constexpr (std::is_same_v<T, proto::Task>) {
+                add_problems(engine::check_task(doc, engine_checks), file.string(), diagnostics);
+              } else if constexpr (std::is_same_v<T, proto::Action>) {
+                add_problems(engine::check_action(doc, {}, engine_checks), file.string(), diagnostics);
+              }
             }
           },
           *loaded.value);

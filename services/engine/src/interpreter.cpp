@@ -533,7 +533,7 @@ std::unique_ptr<PlanRun> Interpreter::start(const proto::Plan& plan, const proto
                                             std::function<void(PlanResult)> done, NodeObserver observer) {
   std::set<std::string, std::less<>> extra;
   for (const auto& [name, value] : params) extra.insert(name);
-  auto compiled = detail::compile_plan(plan, extra, utasks_, worktasks_, {options_.max_worktask_depth});
+  auto compiled = detail::compile_plan(plan, extra, utasks_, worktasks_, {options_.max_worktask_depth}, &params);
   auto x = std::make_shared<Execution>(loop_, robot_, utasks_, options_, std::move(observer), std::move(done));
   if (!compiled.plan)
     x->end_later({summarize(compiled.errors), {}});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <map>
 
@@ -54,8 +55,8 @@ std::string node_label(CompiledNode::Kind kind, const proto::PlanNode& node) {
 class Compiler {
  public:
   Compiler(const hal::UTaskRegistry& utasks, const WorkTaskSource* worktasks, CompileLimits limits,
-           std::vector<proto::Error>& errors)
-      : utasks_(utasks), worktasks_(worktasks), limits_(limits), errors_(errors) {}
+           std::vector<proto::Error>& errors, std::vector<int>& lines, const proto::ValueMap* given)
+      : utasks_(utasks), worktasks_(worktasks), limits_(limits), errors_(errors), lines_(lines), given_(given) {}
 
   // `path`: source prefix naming the enclosing workTask nodes; `stack`: workTask names being
   // compiled, to refuse recursion.
@@ -68,6 +69,7 @@ class Compiler {
     plan_source_ = path.empty() ? where : path;
 
     declare_variables(plan, *out, extra);
+    if (depth_ == 0) check_given(plan, *out);
 
     std::map<int, int> index;                 // node id -> index
     std::vector<const proto::PlanNode*> defs;  // index -> definition
@@ -85,6 +87,7 @@ class Compiler {
       n.name = node.name;
       n.category = node.category;
       n.label = node_label(n.kind, node);
+      n.line = node.line;
       out->nodes.push_back(std::move(n));
       defs.push_back(&node);
     }
@@ -95,7 +98,25 @@ class Compiler {
     for (const auto& v : out->variables) variables.insert(v.name);
     for (const auto& node : plan.nodes)
       for (const auto& rv : node.return_values) variables.insert(rv.value.empty() ? rv.name : rv.value);
-    for (std::size_t i = 0; i < defs.size(); ++i) compile_node(*defs[i], out->nodes[i], variables, stack);
+    // The values the top plan's variables start with and keep (no node writes them), to check
+    // them against what the uTasks take; a workTask's come from its caller, so it has none.
+    std::map<std::string, proto::Value, std::less<>> constants;
+    if (depth_ == 0) {
+      Names written;
+      for (const auto& node : plan.nodes)
+        for (const auto& rv : node.return_values) written.insert(rv.value.empty() ? rv.name : rv.value);
+      for (const auto& v : out->variables)
+        if (!v.initial.is_unknown() && !written.count(v.name)) constants[v.name] = v.initial;
+      if (given_)
+        for (const auto& [var, value] : *given_)
+          if (written.count(var) == 0) constants[var] = value;
+    }
+    std::swap(constants_, constants);
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      if (depth_ == 0) node_line_ = defs[i]->line;
+      compile_node(*defs[i], out->nodes[i], variables, stack);
+    }
+    std::swap(constants_, constants);
     // Outputs may create variables that no Parameter declared.
     for (const auto& n : out->nodes) {
       for (const auto& o : n.outputs) out->declare({o.variable, ValueType::Unknown, {}});
@@ -111,6 +132,12 @@ class Compiler {
   const WorkTaskSource* worktasks_;
   CompileLimits limits_;
   std::vector<proto::Error>& errors_;
+  std::vector<int>& lines_;
+  const proto::ValueMap* given_;
+  int depth_ = 0;       // workTask levels below the top plan being compiled now
+  int call_line_ = 0;   // the line of the top-level workTask node whose sub-plan is compiled now
+  int node_line_ = 0;   // the line of the top-level node being compiled or connected now
+  std::map<std::string, proto::Value, std::less<>> constants_;
   std::string path_;
   std::string plan_source_;
   // Every workTask is compiled once, the first time a node calls it; later calls reuse it (its
@@ -128,7 +155,45 @@ class Compiler {
   static std::string at_line(int line) { return line > 0 ? " at line " + std::to_string(line) : ""; }
 
   void error(std::string source, std::string message, Severity severity = Severity::Fatal) {
+    lines_.push_back(depth_ > 0 ? call_line_ : line_in(message, node_line_));
     errors_.push_back({std::move(message), severity, std::move(source)});
+  }
+
+  // The N of a message ending in " at line N" (at_line), else `otherwise`.
+  static int line_in(std::string_view message, int otherwise) {
+    const auto at = message.rfind(" at line ");
+    if (at == std::string_view::npos) return otherwise;
+    int line = 0;
+    const char* first = message.data() + at + 9;
+    const char* last = message.data() + message.size();
+    auto [p, ec] = std::from_chars(first, last, line);
+    return ec == std::errc() && p == last ? line : otherwise;
+  }
+
+  // What start() is given must fit the declared types (as Execution::begin converts it).
+  void check_given(const proto::Plan&, const CompiledPlan& out) {
+    if (!given_) return;
+    for (const auto& [name, value] : *given_) {
+      const auto* decl = out.variable(name);
+      if (!decl || convert(value, decl->type)) continue;
+      error(plan_source_, "parameter " + name + ": " +
+                              (value.is_unknown() ? std::string("no value") : in_quotes(value.as_string())) +
+                              " is not " + a_type(decl->type),
+            Severity::Recoverable);
+    }
+  }
+
+  // A number below what the uTask takes (a negative sleepTime), known before the plan runs.
+  bool below_minimum(const CompiledNode& n, const proto::Parameter& p, const VariableDecl& decl,
+                     const proto::Value& value, const std::string& what) {
+    if (!decl.minimum) return false;
+    auto d = value.as_double();
+    if (!d || *d >= *decl.minimum) return false;
+    error(node_source(n), node_ref(n) + ": parameter " + p.name + ": " + what + in_quotes(value.as_string()) +
+                              ", below the least value " + proto::Value(*decl.minimum).as_string() + " it takes" +
+                              at_line(p.line),
+          Severity::Recoverable);  // as the uTask itself would say when it starts
+    return true;
   }
 
   std::string node_source(const CompiledNode& n) const { return path_.empty() ? n.label : path_ + " > " + n.label; }
@@ -209,8 +274,12 @@ class Compiler {
       } else {
         a.expected = decl->type;
       }
+      const VariableDecl* takes_decl = decl == expected.end() ? nullptr : &*decl;
       if (variables.count(p.value)) {
         a.variable = p.value;
+        if (auto c = constants_.find(p.value); takes_decl && c != constants_.end() &&
+                                                below_minimum(n, p, *takes_decl, c->second, "plan variable " + p.value + " is "))
+          continue;
       } else {
         // The thesis names plan variables var_<Name>; a String or Unknown literal of that form is a
         // misspelt variable (IF would take the text as true), not text.
@@ -232,6 +301,7 @@ class Compiler {
                                     " it needs" + at_line(p.line));
           continue;
         }
+        if (takes_decl && below_minimum(n, p, *takes_decl, *literal, "")) continue;
         a.literal = *literal;
       }
       n.arguments.push_back(std::move(a));
@@ -252,7 +322,7 @@ class Compiler {
 
   static std::vector<VariableDecl> decls(const std::vector<hal::UTaskParam>& params) {
     std::vector<VariableDecl> out;
-    for (const auto& p : params) out.push_back({p.name, p.type, {}});
+    for (const auto& p : params) out.push_back({p.name, p.type, {}, p.minimum});
     return out;
   }
 
@@ -341,7 +411,9 @@ class Compiler {
       }
       stack.push_back(node.name);
       const std::string saved_path = path_, saved_source = plan_source_;
+      if (depth_++ == 0) call_line_ = node.line;
       sub.plan = compile(*sub.source, node.name, {}, source, stack);
+      --depth_;
       path_ = saved_path;
       plan_source_ = saved_source;
       stack.pop_back();
@@ -375,6 +447,7 @@ class Compiler {
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
       auto& n = out.nodes[i];
       const auto& ex = exits[i];
+      if (depth_ == 0) node_line_ = n.line;
       switch (n.kind) {
         case Kind::Final:
           if (!ex.empty()) error(node_source(n), node_ref(n) + ": FINALSTATE cannot have outgoing connections" + at_line(ex.front().line));
@@ -416,6 +489,7 @@ class Compiler {
           break;
       }
     }
+    if (depth_ == 0) node_line_ = 0;
     if (starts != 1) {
       error(plan_source_, starts == 0 ? "the plan has no STARTSTATE node" : "the plan has more than one STARTSTATE node");
       out.start = -1;
@@ -463,9 +537,11 @@ class Compiler {
     int stuck = 0;
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
       if (!seen[i] || ends[i]) continue;
+      if (depth_ == 0) node_line_ = out.nodes[i].line;
       if (stuck++ < shown)
         error(node_source(out.nodes[i]), node_ref(out.nodes[i]) + " cannot reach a FINALSTATE (a loop with no way out)");
     }
+    if (depth_ == 0) node_line_ = 0;
     if (stuck > shown)
       error(plan_source_, "and " + std::to_string(stuck - shown) + " more nodes cannot reach a FINALSTATE");
   }
@@ -496,10 +572,10 @@ std::optional<proto::Value> convert(const proto::Value& value, proto::ValueType 
 }
 
 CompileResult compile_plan(const proto::Plan& plan, const Names& extra_variables, const hal::UTaskRegistry& utasks,
-                           const WorkTaskSource* worktasks, CompileLimits limits) {
+                           const WorkTaskSource* worktasks, CompileLimits limits, const proto::ValueMap* given) {
   CompileResult result;
   std::vector<std::string> stack;
-  Compiler compiler(utasks, worktasks, limits, result.errors);
+  Compiler compiler(utasks, worktasks, limits, result.errors, result.lines, given);
   auto compiled = compiler.compile(plan, "", extra_variables, "", stack);
   if (result.errors.empty()) result.plan = std::move(compiled);
   return result;

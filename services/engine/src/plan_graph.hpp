@@ -24,6 +24,7 @@ struct VariableDecl {
   std::string name;
   proto::ValueType type = proto::ValueType::Unknown;  // Unknown: whatever is written
   proto::Value initial;
+  std::optional<double> minimum = std::nullopt;  // as a uTask declares it (hal::UTaskParam::minimum)
 };
 
 // A node Parameter: reads plan variable `variable` if set, else the literal.
@@ -52,6 +53,7 @@ struct CompiledNode {
   std::string label;     // "uTask PS_uTaskSleep (node 2)", used as error source
   std::vector<Argument> arguments;
   std::vector<Output> outputs;
+  int line = 0;          // source line of the node, 0 if not from a file
   int next = -1;         // index of the node an ordinary node (or IF, when true) leads to
   int next_false = -1;   // IF's false exit
   std::shared_ptr<const CompiledPlan> worktask;
@@ -85,12 +87,17 @@ struct CompileLimits {
 struct CompileResult {
   std::shared_ptr<const CompiledPlan> plan;  // null when errors is not empty
   std::vector<proto::Error> errors;
+  // Per error, the line of the plan's file it belongs to (0: unknown): the line it names, or the
+  // node's; an error inside a workTask is reported at the top-level node that calls it.
+  std::vector<int> lines;
 };
 
-// extra_variables: names the caller passes to start() besides the Plan's Parameters.
+// extra_variables: names the caller passes to start() besides the Plan's Parameters; given: their
+// values when known (start() and the pre-start check), so that they are checked against the
+// declared types and against what the uTasks take (a negative sleepTime) before anything runs.
 CompileResult compile_plan(const proto::Plan& plan, const std::set<std::string, std::less<>>& extra_variables,
                            const hal::UTaskRegistry& utasks, const WorkTaskSource* worktasks,
-                           CompileLimits limits);
+                           CompileLimits limits, const proto::ValueMap* given = nullptr);
 
 // "Integer"; "an Integer" (for messages).
 std::string type_name(proto::ValueType type);

@@ -120,6 +120,140 @@ TEST_CASE("a Task is invalid when an Action it names is; the Action's problem is
   CHECK(r.lines.back().rfind("2 files checked: 0 valid, 2 invalid", 0) == 0);
 }
 
+namespace {
+
+// One-node aPlan: START -> node -> FINAL, the node's XML given (line 4 of the Action file).
+std::string action_xml(const std::string& name, const std::string& node, const std::string& plan_params = "",
+                       const std::string& els = "") {
+  return "<Action name=\"" + name + "\" objectID=\"1\">\n" + els +
+         "<Plan>" + plan_params + "\n"
+         "<SingleTask name=\"STARTSTATE\" category=\"FlowControl\" id=\"0\"/>\n" +
+         node + "\n"
+         "<SingleTask name=\"FINALSTATE\" category=\"FlowControl\" id=\"2\"/>\n"
+         "<Connections><Connect From=\"0\" To=\"1\"/><Connect From=\"1\" To=\"2\"/></Connections>\n"
+         "</Plan></Action>\n";
+}
+
+bool has_line(const Result& r, const std::string& prefix, const std::string& text) {
+  for (const auto& line : r.lines)
+    if (line.rfind(prefix, 0) == 0 && line.find(text) != std::string::npos) return true;
+  return false;
+}
+
+std::string all(const Result& r) {
+  std::string out;
+  for (const auto& line : r.lines) out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("validate refuses what the engine refuses: unknown uTask, recursive workTask, negative sleepTime") {
+  TempLibrary lib;
+  const auto library = cli::library_in(lib.root);
+  REQUIRE(library);
+  SUBCASE("an unknown uTask, at its node's line") {
+    const auto a = lib.write("tasks/actions/A.xml",
+                             action_xml("A", "<SingleTask name=\"PS_uTaskNoSuch\" category=\"PS\" id=\"1\"/>"));
+    const Result r = validate({a}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, a.string() + ":4: error: ", "node 1 (PS_uTaskNoSuch): unknown uTask"));
+  }
+  SUBCASE("a workTask that calls itself") {
+    lib.write("tasks/worktasks/Loop.xml",
+              "<Plan>\n<SingleTask name=\"STARTSTATE\" category=\"FlowControl\" id=\"0\"/>\n"
+              "<SingleTask name=\"Loop\" category=\"WorkTask\" id=\"1\"/>\n"
+              "<SingleTask name=\"FINALSTATE\" category=\"FlowControl\" id=\"2\"/>\n"
+              "<Connections><Connect From=\"0\" To=\"1\"/><Connect From=\"1\" To=\"2\"/></Connections>\n</Plan>\n");
+    const auto a = lib.write("tasks/actions/A.xml", action_xml("A", "<SingleTask name=\"Loop\" category=\"WorkTask\" id=\"1\"/>"));
+    const Result r = validate({a}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, a.string() + ":4: error: ", "workTask recursion Loop > Loop"));
+    // The workTask file itself too.
+    const Result w = validate({lib.root / "tasks/worktasks/Loop.xml"}, *library);
+    INFO(all(w));
+    CHECK(w.code == cli::kExitFailure);
+  }
+  SUBCASE("a negative sleepTime: literal, plan Parameter, Task override") {
+    const auto a = lib.write(
+        "tasks/actions/A.xml",
+        action_xml("A", "<SingleTask name=\"PS_uTaskSleep\" category=\"PS\" id=\"1\"><Parameter type=\"Double\" value=\"-1\" name=\"sleepTime\"/></SingleTask>"));
+    Result r = validate({a}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, a.string() + ":4: error: ", "parameter sleepTime: '-1', below the least value 0 it takes"));
+    const auto b = lib.write(
+        "tasks/actions/B.xml",
+        action_xml("B", "<SingleTask name=\"PS_uTaskSleep\" category=\"PS\" id=\"1\"><Parameter type=\"Double\" value=\"var_t\" name=\"sleepTime\"/></SingleTask>",
+                   "<Parameter type=\"Double\" value=\"-2\" name=\"var_t\"/>"));
+    r = validate({b}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, b.string() + ":4: error: ", "plan variable var_t is '-2', below the least value 0"));
+    const auto t = lib.write("tasks/tasks/T.xml",
+                             "<Task name=\"T\">\n<Action filename=\"Sleep.xml\" order=\"0\">\n"
+                             "<Parameter type=\"Double\" value=\"-5\" name=\"var_sleepTime\"/></Action></Task>\n");
+    std::ifstream shipped(kSource / "tasks/actions/Sleep.xml");
+    std::stringstream text;
+    text << shipped.rdbuf();
+    lib.write("tasks/actions/Sleep.xml", text.str());
+    r = validate({t, lib.root / "tasks/actions/Sleep.xml"}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, (lib.root / "tasks/actions/Sleep.xml").string() + ":13: error: ",
+                   "plan variable var_sleepTime is '-5', below the least value 0"));
+    CHECK(r.lines.back() == "2 files checked: 1 valid, 1 invalid (1 error, 0 warnings)");
+  }
+}
+
+TEST_CASE("validate refuses what the engine refuses: overrides, duplicate Targets and EL_IDs, negative order") {
+  TempLibrary lib;
+  const auto library = cli::library_in(lib.root);
+  REQUIRE(library);
+  std::ifstream shipped(kSource / "tasks/actions/Sleep.xml");
+  std::stringstream text;
+  text << shipped.rdbuf();
+  lib.write("tasks/actions/Sleep.xml", text.str());
+  SUBCASE("an override of a plan variable that does not exist") {
+    const auto t = lib.write("tasks/tasks/T.xml",
+                             "<Task name=\"T\">\n<Action filename=\"Sleep.xml\" order=\"0\">\n"
+                             "<Parameter type=\"Double\" value=\"2\" name=\"var_sleeptime\"/></Action></Task>\n");
+    const Result r = validate({t}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, t.string() + ":3: error: ", "<Parameter> 'var_sleeptime' overrides no plan variable of Action Sleep"));
+  }
+  SUBCASE("two Targets with one id") {
+    const auto t = lib.write("tasks/tasks/T.xml",
+                             "<Task name=\"T\">\n<Target id=\"7\" name=\"a\"/>\n<Target id=\"7\" name=\"b\"/>\n"
+                             "<Action filename=\"Sleep.xml\" order=\"0\"/></Task>\n");
+    const Result r = validate({t}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, t.string() + ":3: error: ", "<Target> id 7 is given twice (first at line 2)"));
+  }
+  SUBCASE("a negative order") {
+    const auto t = lib.write("tasks/tasks/T.xml", "<Task name=\"T\">\n<Action filename=\"Sleep.xml\" order=\"-1\"/></Task>\n");
+    const Result r = validate({t}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, t.string() + ":2: error: ", "order -1 of <Action> is negative"));
+  }
+  SUBCASE("one EL_ID added twice by an ELstart") {
+    lib.write("tasks/els/E.xml", "<ELheader threshold=\"1\" exeFilename=\"test_EL\"/>\n");
+    const auto a = lib.write(
+        "tasks/actions/A.xml",
+        action_xml("A", "<SingleTask name=\"PS_uTaskSleep\" category=\"PS\" id=\"1\"><Parameter type=\"Double\" value=\"1\" name=\"sleepTime\"/></SingleTask>",
+                   "", "<ELstart><ADD EL_ID=\"3\" filename=\"E.xml\"/>\n<ADD EL_ID=\"3\" filename=\"E.xml\"/></ELstart>\n"));
+    const Result r = validate({a}, *library);
+    INFO(all(r));
+    CHECK(r.code == cli::kExitFailure);
+    CHECK(has_line(r, a.string() + ":3: error: ", "ELstart adds EL_ID 3 twice (first at line 2)"));
+  }
+}
+
 TEST_CASE("the library is found in a checkout or a tasks folder, and above a start folder") {
   TempLibrary lib;
   REQUIRE(cli::library_in(lib.root));

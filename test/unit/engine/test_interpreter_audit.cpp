@@ -390,3 +390,43 @@ TEST_CASE("a plan of 100,000 nodes with distinct variables validates, starts and
   CHECK(start_s < 3.0);
   CHECK(run_s < 3.0);
 }
+
+// ---- issue 7 point 10: what validate reports is what start() refuses ----
+
+TEST_CASE("start() refuses a negative sleepTime and a mistyped override before anything runs") {
+  Plan p = single(N(0, "PS_uTaskSleep", "PS", {P("sleepTime", ValueType::Double, "var_t")}));
+  p.parameters = {P("var_t", ValueType::Double, "1")};
+  {
+    Fixture f;
+    f.start(p, {{"var_t", -3.0}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    REQUIRE(f.result->error);
+    CHECK(f.result->error->message ==
+          "node 1 (PS_uTaskSleep): parameter sleepTime: plan variable var_t is '-3', below the least value 0 it takes");
+    CHECK(f.events.empty());
+  }
+  {
+    Fixture f;
+    p.parameters[0].value = "-1";
+    CHECK(messages(f.interpreter->validate(p)) ==
+          std::vector<std::string>{
+              "node 1 (PS_uTaskSleep): parameter sleepTime: plan variable var_t is '-1', below the least value 0 it takes"});
+    // An override that fixes it makes the plan run.
+    f.start(p, {{"var_t", 0.5}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    CHECK_FALSE(f.result->error);
+    CHECK(f.done_at == doctest::Approx(0.5));
+  }
+  {
+    Fixture f;
+    p.parameters[0].value = "1";
+    f.start(p, {{"var_t", Value("soon")}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    REQUIRE(f.result->error);
+    CHECK(f.result->error->message == "parameter var_t: 'soon' is not a Double");
+    CHECK(f.events.empty());
+  }
+}

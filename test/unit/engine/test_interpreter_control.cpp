@@ -191,13 +191,28 @@ TEST_CASE("a uTask that throws fails the plan, not the pool") {
 }
 
 TEST_CASE("Sleep rejects a negative sleepTime as a recoverable error") {
+  // A literal is refused before anything runs (hal::UTaskParam::minimum) ...
   Fixture f;
   f.start(single(N(0, "PS_uTaskSleep", "PS", {P("sleepTime", ValueType::Double, "-2")})));
   f.loop.run_until_idle();
   REQUIRE(f.result);
   REQUIRE(f.result->error);
   CHECK(f.result->error->severity == proto::Severity::Recoverable);
-  CHECK(f.result->error->message == "sleepTime must be a number of seconds >= 0, got '-2'");
+  CHECK(f.result->error->message == "node 1 (PS_uTaskSleep): parameter sleepTime: '-2', below the least value 0 it takes");
+  CHECK(f.events.empty());
+  // ... a value computed while the plan runs by Sleep itself.
+  Fixture g;
+  Plan p;
+  p.nodes = {Start(),
+             N(1, "PS_uTaskSetVariable", "PS", {P("value", ValueType::Double, "-2")}, {P("result", ValueType::Double, "var_t")}),
+             N(2, "PS_uTaskSleep", "PS", {P("sleepTime", ValueType::Double, "var_t")}), Final(9)};
+  p.connections = {C(0, 1), C(1, 2), C(2, 9)};
+  g.start(p);
+  g.loop.run_until_idle();
+  REQUIRE(g.result);
+  REQUIRE(g.result->error);
+  CHECK(g.result->error->severity == proto::Severity::Recoverable);
+  CHECK(g.result->error->message == "sleepTime must be a number of seconds >= 0, got '-2'");
 }
 
 TEST_CASE("a zero-time loop yields to the event loop: other events run, robot time moves, abort stops it") {

@@ -54,6 +54,7 @@ struct UTaskParam {
   proto::ValueType type = proto::ValueType::Unknown;
   bool required = false;
   std::string description;
+  std::optional<double> minimum = std::nullopt;  // a number below it is refused before the plan runs
 };
 
 struct UTaskInfo {
