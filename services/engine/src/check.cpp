@@ -59,6 +59,16 @@ proto::Value parameter_value(const proto::Parameter& p) {
   return proto::Value(p.value);
 }
 
+proto::ValueMap plan_values(const proto::Task& task, const proto::TaskEntry& entry) {
+  // As ActionPool::insert_action merges them.
+  proto::ValueMap given;
+  for (const auto& p : task.parameters) given[p.name] = parameter_value(p);
+  for (const auto& p : entry.parameters) given[p.name] = parameter_value(p);
+  for (const auto& t : task.targets)
+    if (!t.name.empty()) given[t.name] = proto::Value(static_cast<std::int64_t>(t.id));
+  return given;
+}
+
 std::vector<Problem> check_action(const proto::Action& action, const proto::ValueMap& given, const CheckContext& ctx) {
   std::vector<Problem> out;
   std::set<std::string, std::less<>> extra;
@@ -95,12 +105,7 @@ std::vector<Problem> check_task(const proto::Task& task, const CheckContext& ctx
       if (!variables.count(p.name))
         problem(p.line, "<Parameter> " + quote(p.name) + " overrides no plan variable of Action " + action.name +
                             " (" + entry.filename + ")");
-    // What the pool passes (ActionPool::insert_action): Task parameters, the entry's, target names.
-    proto::ValueMap given;
-    for (const auto& p : task.parameters) given[p.name] = parameter_value(p);
-    for (const auto& p : entry.parameters) given[p.name] = parameter_value(p);
-    for (const auto& t : task.targets)
-      if (!t.name.empty()) given[t.name] = proto::Value(static_cast<std::int64_t>(t.id));
+    const proto::ValueMap given = plan_values(task, entry);
     std::string key = entry.filename;
     for (const auto& [k, v] : given) key += "\n" + k + "=" + v.as_string();
     if (!checked.insert(key).second) continue;

@@ -93,35 +93,22 @@ class Compiler {
     }
 
     // Every variable name a node may read: the declared ones, the caller's, and every variable
-    // some node writes.
-    Names variables = extra;
-    for (const auto& v : out->variables) variables.insert(v.name);
+    // some node writes (outputs create the variables no Parameter declared, as Unknown).
+    Names written;
     for (const auto& node : plan.nodes)
-      for (const auto& rv : node.return_values) variables.insert(rv.value.empty() ? rv.name : rv.value);
-    // The values the top plan's variables start with and keep (no node writes them), to check
-    // them against what the uTasks take; a workTask's come from its caller, so it has none.
-    std::map<std::string, proto::Value, std::less<>> constants;
+      for (const auto& rv : node.return_values) written.insert(rv.value.empty() ? rv.name : rv.value);
+    for (const auto& w : written) out->declare({w, ValueType::Unknown, {}});
     if (depth_ == 0) {
-      Names written;
-      for (const auto& node : plan.nodes)
-        for (const auto& rv : node.return_values) written.insert(rv.value.empty() ? rv.name : rv.value);
-      for (const auto& v : out->variables)
-        if (!v.initial.is_unknown() && !written.count(v.name)) constants[v.name] = v.initial;
-      if (given_)
-        for (const auto& [var, value] : *given_)
-          if (written.count(var) == 0) constants[var] = value;
+      written_ = &written;
+      top_ = out.get();
     }
-    std::swap(constants_, constants);
     for (std::size_t i = 0; i < defs.size(); ++i) {
       if (depth_ == 0) node_line_ = defs[i]->line;
-      compile_node(*defs[i], out->nodes[i], variables, stack);
+      compile_node(*defs[i], out->nodes[i], *out, stack);
     }
-    std::swap(constants_, constants);
-    // Outputs may create variables that no Parameter declared.
-    for (const auto& n : out->nodes) {
-      for (const auto& o : n.outputs) out->declare({o.variable, ValueType::Unknown, {}});
+    for (const auto& n : out->nodes)
       if (n.worktask) out->height = std::max(out->height, 1 + n.worktask->height);
-    }
+    if (depth_ == 0) written_ = nullptr;
 
     connect(plan, *out, index);
     return out;
@@ -137,7 +124,18 @@ class Compiler {
   int depth_ = 0;       // workTask levels below the top plan being compiled now
   int call_line_ = 0;   // the line of the top-level workTask node whose sub-plan is compiled now
   int node_line_ = 0;   // the line of the top-level node being compiled or connected now
-  std::map<std::string, proto::Value, std::less<>> constants_;
+  const Names* written_ = nullptr;         // the top plan's variables that some node writes
+  const CompiledPlan* top_ = nullptr;      // the top plan, while its nodes are compiled
+
+  // The value a top-plan variable starts with and keeps (no node writes it), to check it against
+  // what a uTask takes before the plan runs; a workTask's come from its caller, so it has none.
+  std::optional<proto::Value> constant(std::string_view var) const {
+    if (depth_ != 0 || !written_ || written_->count(var)) return std::nullopt;
+    if (given_)
+      if (auto it = given_->find(var); it != given_->end()) return it->second;
+    if (const auto* d = top_->variable(var); d && !d->initial.is_unknown()) return d->initial;
+    return std::nullopt;
+  }
   std::string path_;
   std::string plan_source_;
   // Every workTask is compiled once, the first time a node calls it; later calls reuse it (its
@@ -234,10 +232,10 @@ class Compiler {
   }
 
   // "var_a, var_b, ..." (at most eight names), for messages.
-  static std::string some_names(const Names& names) {
+  static std::string some_names(const CompiledPlan& plan) {
     std::string out;
     int shown = 0;
-    for (const auto& n : names) {
+    for (const auto& [n, pos] : plan.index) {
       if (shown++ == 8) return out + ", ...";
       out += (out.empty() ? "" : ", ") + n;
     }
@@ -245,7 +243,7 @@ class Compiler {
   }
 
   // `expected`: what the uTask or sub-plan takes, by name; `strict`: unknown names are errors.
-  void compile_arguments(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_arguments(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                          const std::vector<VariableDecl>& expected, bool strict, const std::string& takes) {
     Names seen;
     // A workTask may take many Parameters: look them up by name.
@@ -275,10 +273,10 @@ class Compiler {
         a.expected = decl->type;
       }
       const VariableDecl* takes_decl = decl == expected.end() ? nullptr : &*decl;
-      if (variables.count(p.value)) {
+      if (variables.variable(p.value)) {
         a.variable = p.value;
-        if (auto c = constants_.find(p.value); takes_decl && c != constants_.end() &&
-                                                below_minimum(n, p, *takes_decl, c->second, "plan variable " + p.value + " is "))
+        if (auto c = takes_decl && takes_decl->minimum ? constant(p.value) : std::nullopt;
+            c && below_minimum(n, p, *takes_decl, *c, "plan variable " + p.value + " is "))
           continue;
       } else {
         // The thesis names plan variables var_<Name>; a String or Unknown literal of that form is a
@@ -326,7 +324,7 @@ class Compiler {
     return out;
   }
 
-  void compile_node(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_node(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                     std::vector<std::string>& stack) {
     using Kind = CompiledNode::Kind;
     switch (n.kind) {
@@ -370,7 +368,7 @@ class Compiler {
     }
   }
 
-  void compile_worktask(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_worktask(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                         std::vector<std::string>& stack) {
     const std::string source = node_source(n);
     if (!worktasks_) {

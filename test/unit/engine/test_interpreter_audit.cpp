@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <limits>
+
+#include "actionpool/engine/check.hpp"
+#include "actionpool/proto/xml.hpp"
+#include "actionpool/utasks/hal_utasks.hpp"
 
 using namespace aptest;
 
@@ -429,4 +434,39 @@ TEST_CASE("start() refuses a negative sleepTime and a mistyped override before a
     CHECK(f.result->error->message == "parameter var_t: 'soon' is not a Double");
     CHECK(f.events.empty());
   }
+}
+
+TEST_CASE("every shipped Task passes the engine's checks, and each of its aPlans starts with what the pool passes") {
+  const auto library = proto::Library::shipped(ACTIONPOOL_SOURCE_DIR);
+  engine::LibraryWorkTaskSource worktasks(library);
+  Fixture f;
+  utasks::register_hal_utasks(f.utasks);
+  engine::Interpreter interpreter(f.loop, f.robot, f.utasks, &worktasks);
+  int started = 0;
+  for (const auto& file : std::filesystem::directory_iterator(std::filesystem::path(ACTIONPOOL_SOURCE_DIR) / "tasks/tasks")) {
+    CAPTURE(file.path().string());
+    auto loaded = proto::load_task(file.path());
+    REQUIRE(loaded);
+    proto::Diagnostics diagnostics;
+    proto::resolve(*loaded.value, library, diagnostics);
+    REQUIRE_FALSE(diagnostics.has_errors());
+    const auto problems = engine::check_task(*loaded.value, {f.utasks, &worktasks});
+    CHECK(problems.empty());
+    for (const auto& entry : loaded.value->entries) {
+      if (!entry.action) continue;
+      CAPTURE(entry.filename);
+      int nodes = 0;
+      std::optional<engine::PlanResult> result;
+      auto run = interpreter.start(entry.action->plan, engine::plan_values(*loaded.value, entry),
+                                   [&](engine::PlanResult r) { result = std::move(r); },
+                                   [&](const engine::NodeEvent&) { ++nodes; });
+      f.loop.run_for(0.01);
+      // A plan refused at start ends before its first node; one that starts has entered STARTSTATE.
+      CHECK(nodes > 0);
+      if (result && result->error) CHECK(result->error->message.find("does not validate") == std::string::npos);
+      run->abort();
+      ++started;
+    }
+  }
+  CHECK(started >= 3);
 }

@@ -31,6 +31,11 @@ struct Problem {
 // its text): the same conversion the pool makes.
 proto::Value parameter_value(const proto::Parameter& p);
 
+// What the pool passes an entry's aPlan when it starts it from the Task's file, most specific
+// last: the Task's Parameters, the entry's, the Task's named Targets (as their ids). (A start of
+// the Task may add its own values on top.)
+proto::ValueMap plan_values(const proto::Task& task, const proto::TaskEntry& entry);
+
 // An Action's aPlan as the pool starts it, given these values (Task and entry parameters, target
 // names, start() values): every aPlan problem the interpreter refuses it for, and given values
 // that do not fit their variable's type or what a uTask takes (a negative sleepTime).
