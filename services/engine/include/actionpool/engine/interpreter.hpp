@@ -29,9 +29,10 @@ struct NodeEvent {
 using NodeObserver = std::function<void(const NodeEvent&)>;
 
 struct InterpreterOptions {
-  // A loop of nodes that take no time (IF, SetVariable, Counter ...) could spin forever inside one
-  // loop turn and starve the pool. After this many consecutive node transitions without a uTask
-  // waiting, the interpreter yields to the loop ...
+  // A loop of nodes that take no time (IF, SetVariable, Counter, Sleep(0), a uTask done on the
+  // next turn ...) could spin forever and starve the pool or freeze its clock. After this many
+  // node entries and "next turn" steps at one robot time, counted across uTask starts, the
+  // interpreter yields to the loop ...
   int max_transitions_per_turn = 256;
   // ... and continues `yield_delay` seconds of robot time later. Non-zero so that robot time moves
   // on under a VirtualLoop too (a runaway loop then costs time instead of freezing the clock).
@@ -59,8 +60,10 @@ class Interpreter final : public PlanRunner {
                                  std::function<void(PlanResult)> done, NodeObserver observer);
 
   // Every problem of the plan and its workTasks (unknown uTask or workTask, broken connections,
-  // parameters that are neither a plan variable nor a literal of their type, ...), each naming the
-  // node. `variables`: names the caller will pass to start() besides the Plan's own Parameters.
+  // nodes that cannot reach a FINALSTATE, parameters that are neither a plan variable nor a
+  // literal of their type, misspelt var_ names, ...), each naming the node; each workTask is
+  // compiled once. `variables`: names the caller will pass to start() besides the Plan's own
+  // Parameters. engine/check.hpp runs this with the values too (what `actionpool validate` uses).
   std::vector<proto::Error> validate(const proto::Plan& plan,
                                      const std::vector<std::string>& variables = {}) const;
 
