@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <map>
 
@@ -54,8 +55,8 @@ std::string node_label(CompiledNode::Kind kind, const proto::PlanNode& node) {
 class Compiler {
  public:
   Compiler(const hal::UTaskRegistry& utasks, const WorkTaskSource* worktasks, CompileLimits limits,
-           std::vector<proto::Error>& errors)
-      : utasks_(utasks), worktasks_(worktasks), limits_(limits), errors_(errors) {}
+           std::vector<proto::Error>& errors, std::vector<int>& lines, const proto::ValueMap* given)
+      : utasks_(utasks), worktasks_(worktasks), limits_(limits), errors_(errors), lines_(lines), given_(given) {}
 
   // `path`: source prefix naming the enclosing workTask nodes; `stack`: workTask names being
   // compiled, to refuse recursion.
@@ -68,6 +69,7 @@ class Compiler {
     plan_source_ = path.empty() ? where : path;
 
     declare_variables(plan, *out, extra);
+    if (depth_ == 0) check_given(plan, *out);
 
     std::map<int, int> index;                 // node id -> index
     std::vector<const proto::PlanNode*> defs;  // index -> definition
@@ -85,22 +87,28 @@ class Compiler {
       n.name = node.name;
       n.category = node.category;
       n.label = node_label(n.kind, node);
+      n.line = node.line;
       out->nodes.push_back(std::move(n));
       defs.push_back(&node);
     }
 
     // Every variable name a node may read: the declared ones, the caller's, and every variable
-    // some node writes.
-    Names variables = extra;
-    for (const auto& v : out->variables) variables.insert(v.name);
+    // some node writes (outputs create the variables no Parameter declared, as Unknown).
+    Names written;
     for (const auto& node : plan.nodes)
-      for (const auto& rv : node.return_values) variables.insert(rv.value.empty() ? rv.name : rv.value);
-    for (std::size_t i = 0; i < defs.size(); ++i) compile_node(*defs[i], out->nodes[i], variables, stack);
-    // Outputs may create variables that no Parameter declared.
-    for (const auto& n : out->nodes) {
-      for (const auto& o : n.outputs) out->declare({o.variable, ValueType::Unknown, {}});
-      if (n.worktask) out->height = std::max(out->height, 1 + n.worktask->height);
+      for (const auto& rv : node.return_values) written.insert(rv.value.empty() ? rv.name : rv.value);
+    for (const auto& w : written) out->declare({w, ValueType::Unknown, {}});
+    if (depth_ == 0) {
+      written_ = &written;
+      top_ = out.get();
     }
+    for (std::size_t i = 0; i < defs.size(); ++i) {
+      if (depth_ == 0) node_line_ = defs[i]->line;
+      compile_node(*defs[i], out->nodes[i], *out, stack);
+    }
+    for (const auto& n : out->nodes)
+      if (n.worktask) out->height = std::max(out->height, 1 + n.worktask->height);
+    if (depth_ == 0) written_ = nullptr;
 
     connect(plan, *out, index);
     return out;
@@ -111,6 +119,23 @@ class Compiler {
   const WorkTaskSource* worktasks_;
   CompileLimits limits_;
   std::vector<proto::Error>& errors_;
+  std::vector<int>& lines_;
+  const proto::ValueMap* given_;
+  int depth_ = 0;       // workTask levels below the top plan being compiled now
+  int call_line_ = 0;   // the line of the top-level workTask node whose sub-plan is compiled now
+  int node_line_ = 0;   // the line of the top-level node being compiled or connected now
+  const Names* written_ = nullptr;         // the top plan's variables that some node writes
+  const CompiledPlan* top_ = nullptr;      // the top plan, while its nodes are compiled
+
+  // The value a top-plan variable starts with and keeps (no node writes it), to check it against
+  // what a uTask takes before the plan runs; a workTask's come from its caller, so it has none.
+  std::optional<proto::Value> constant(std::string_view var) const {
+    if (depth_ != 0 || !written_ || written_->count(var)) return std::nullopt;
+    if (given_)
+      if (auto it = given_->find(var); it != given_->end()) return it->second;
+    if (const auto* d = top_->variable(var); d && !d->initial.is_unknown()) return d->initial;
+    return std::nullopt;
+  }
   std::string path_;
   std::string plan_source_;
   // Every workTask is compiled once, the first time a node calls it; later calls reuse it (its
@@ -128,7 +153,45 @@ class Compiler {
   static std::string at_line(int line) { return line > 0 ? " at line " + std::to_string(line) : ""; }
 
   void error(std::string source, std::string message, Severity severity = Severity::Fatal) {
+    lines_.push_back(depth_ > 0 ? call_line_ : line_in(message, node_line_));
     errors_.push_back({std::move(message), severity, std::move(source)});
+  }
+
+  // The N of a message ending in " at line N" (at_line), else `otherwise`.
+  static int line_in(std::string_view message, int otherwise) {
+    const auto at = message.rfind(" at line ");
+    if (at == std::string_view::npos) return otherwise;
+    int line = 0;
+    const char* first = message.data() + at + 9;
+    const char* last = message.data() + message.size();
+    auto [p, ec] = std::from_chars(first, last, line);
+    return ec == std::errc() && p == last ? line : otherwise;
+  }
+
+  // What start() is given must fit the declared types (as Execution::begin converts it).
+  void check_given(const proto::Plan&, const CompiledPlan& out) {
+    if (!given_) return;
+    for (const auto& [name, value] : *given_) {
+      const auto* decl = out.variable(name);
+      if (!decl || convert(value, decl->type)) continue;
+      error(plan_source_, "parameter " + name + ": " +
+                              (value.is_unknown() ? std::string("no value") : in_quotes(value.as_string())) +
+                              " is not " + a_type(decl->type),
+            Severity::Recoverable);
+    }
+  }
+
+  // A number below what the uTask takes (a negative sleepTime), known before the plan runs.
+  bool below_minimum(const CompiledNode& n, const proto::Parameter& p, const VariableDecl& decl,
+                     const proto::Value& value, const std::string& what) {
+    if (!decl.minimum) return false;
+    auto d = value.as_double();
+    if (!d || *d >= *decl.minimum) return false;
+    error(node_source(n), node_ref(n) + ": parameter " + p.name + ": " + what + in_quotes(value.as_string()) +
+                              ", below the least value " + proto::Value(*decl.minimum).as_string() + " it takes" +
+                              at_line(p.line),
+          Severity::Recoverable);  // as the uTask itself would say when it starts
+    return true;
   }
 
   std::string node_source(const CompiledNode& n) const { return path_.empty() ? n.label : path_ + " > " + n.label; }
@@ -169,10 +232,10 @@ class Compiler {
   }
 
   // "var_a, var_b, ..." (at most eight names), for messages.
-  static std::string some_names(const Names& names) {
+  static std::string some_names(const CompiledPlan& plan) {
     std::string out;
     int shown = 0;
-    for (const auto& n : names) {
+    for (const auto& [n, pos] : plan.index) {
       if (shown++ == 8) return out + ", ...";
       out += (out.empty() ? "" : ", ") + n;
     }
@@ -180,7 +243,7 @@ class Compiler {
   }
 
   // `expected`: what the uTask or sub-plan takes, by name; `strict`: unknown names are errors.
-  void compile_arguments(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_arguments(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                          const std::vector<VariableDecl>& expected, bool strict, const std::string& takes) {
     Names seen;
     // A workTask may take many Parameters: look them up by name.
@@ -209,8 +272,12 @@ class Compiler {
       } else {
         a.expected = decl->type;
       }
-      if (variables.count(p.value)) {
+      const VariableDecl* takes_decl = decl == expected.end() ? nullptr : &*decl;
+      if (variables.variable(p.value)) {
         a.variable = p.value;
+        if (auto c = takes_decl && takes_decl->minimum ? constant(p.value) : std::nullopt;
+            c && below_minimum(n, p, *takes_decl, *c, "plan variable " + p.value + " is "))
+          continue;
       } else {
         // The thesis names plan variables var_<Name>; a String or Unknown literal of that form is a
         // misspelt variable (IF would take the text as true), not text.
@@ -232,6 +299,7 @@ class Compiler {
                                     " it needs" + at_line(p.line));
           continue;
         }
+        if (takes_decl && below_minimum(n, p, *takes_decl, *literal, "")) continue;
         a.literal = *literal;
       }
       n.arguments.push_back(std::move(a));
@@ -252,11 +320,11 @@ class Compiler {
 
   static std::vector<VariableDecl> decls(const std::vector<hal::UTaskParam>& params) {
     std::vector<VariableDecl> out;
-    for (const auto& p : params) out.push_back({p.name, p.type, {}});
+    for (const auto& p : params) out.push_back({p.name, p.type, {}, p.minimum});
     return out;
   }
 
-  void compile_node(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_node(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                     std::vector<std::string>& stack) {
     using Kind = CompiledNode::Kind;
     switch (n.kind) {
@@ -300,7 +368,7 @@ class Compiler {
     }
   }
 
-  void compile_worktask(const proto::PlanNode& node, CompiledNode& n, const Names& variables,
+  void compile_worktask(const proto::PlanNode& node, CompiledNode& n, const CompiledPlan& variables,
                         std::vector<std::string>& stack) {
     const std::string source = node_source(n);
     if (!worktasks_) {
@@ -341,7 +409,9 @@ class Compiler {
       }
       stack.push_back(node.name);
       const std::string saved_path = path_, saved_source = plan_source_;
+      if (depth_++ == 0) call_line_ = node.line;
       sub.plan = compile(*sub.source, node.name, {}, source, stack);
+      --depth_;
       path_ = saved_path;
       plan_source_ = saved_source;
       stack.pop_back();
@@ -375,6 +445,7 @@ class Compiler {
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
       auto& n = out.nodes[i];
       const auto& ex = exits[i];
+      if (depth_ == 0) node_line_ = n.line;
       switch (n.kind) {
         case Kind::Final:
           if (!ex.empty()) error(node_source(n), node_ref(n) + ": FINALSTATE cannot have outgoing connections" + at_line(ex.front().line));
@@ -416,6 +487,7 @@ class Compiler {
           break;
       }
     }
+    if (depth_ == 0) node_line_ = 0;
     if (starts != 1) {
       error(plan_source_, starts == 0 ? "the plan has no STARTSTATE node" : "the plan has more than one STARTSTATE node");
       out.start = -1;
@@ -463,9 +535,11 @@ class Compiler {
     int stuck = 0;
     for (std::size_t i = 0; i < out.nodes.size(); ++i) {
       if (!seen[i] || ends[i]) continue;
+      if (depth_ == 0) node_line_ = out.nodes[i].line;
       if (stuck++ < shown)
         error(node_source(out.nodes[i]), node_ref(out.nodes[i]) + " cannot reach a FINALSTATE (a loop with no way out)");
     }
+    if (depth_ == 0) node_line_ = 0;
     if (stuck > shown)
       error(plan_source_, "and " + std::to_string(stuck - shown) + " more nodes cannot reach a FINALSTATE");
   }
@@ -496,10 +570,10 @@ std::optional<proto::Value> convert(const proto::Value& value, proto::ValueType 
 }
 
 CompileResult compile_plan(const proto::Plan& plan, const Names& extra_variables, const hal::UTaskRegistry& utasks,
-                           const WorkTaskSource* worktasks, CompileLimits limits) {
+                           const WorkTaskSource* worktasks, CompileLimits limits, const proto::ValueMap* given) {
   CompileResult result;
   std::vector<std::string> stack;
-  Compiler compiler(utasks, worktasks, limits, result.errors);
+  Compiler compiler(utasks, worktasks, limits, result.errors, result.lines, given);
   auto compiled = compiler.compile(plan, "", extra_variables, "", stack);
   if (result.errors.empty()) result.plan = std::move(compiled);
   return result;

@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <limits>
+
+#include "actionpool/engine/check.hpp"
+#include "actionpool/proto/xml.hpp"
+#include "actionpool/utasks/hal_utasks.hpp"
 
 using namespace aptest;
 
@@ -389,4 +394,79 @@ TEST_CASE("a plan of 100,000 nodes with distinct variables validates, starts and
   CHECK(validate_s < 3.0);
   CHECK(start_s < 3.0);
   CHECK(run_s < 3.0);
+}
+
+// ---- issue 7 point 10: what validate reports is what start() refuses ----
+
+TEST_CASE("start() refuses a negative sleepTime and a mistyped override before anything runs") {
+  Plan p = single(N(0, "PS_uTaskSleep", "PS", {P("sleepTime", ValueType::Double, "var_t")}));
+  p.parameters = {P("var_t", ValueType::Double, "1")};
+  {
+    Fixture f;
+    f.start(p, {{"var_t", -3.0}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    REQUIRE(f.result->error);
+    CHECK(f.result->error->message ==
+          "node 1 (PS_uTaskSleep): parameter sleepTime: plan variable var_t is '-3', below the least value 0 it takes");
+    CHECK(f.events.empty());
+  }
+  {
+    Fixture f;
+    p.parameters[0].value = "-1";
+    CHECK(messages(f.interpreter->validate(p)) ==
+          std::vector<std::string>{
+              "node 1 (PS_uTaskSleep): parameter sleepTime: plan variable var_t is '-1', below the least value 0 it takes"});
+    // An override that fixes it makes the plan run.
+    f.start(p, {{"var_t", 0.5}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    CHECK_FALSE(f.result->error);
+    CHECK(f.done_at == doctest::Approx(0.5));
+  }
+  {
+    Fixture f;
+    p.parameters[0].value = "1";
+    f.start(p, {{"var_t", Value("soon")}});
+    f.loop.run_until_idle();
+    REQUIRE(f.result);
+    REQUIRE(f.result->error);
+    CHECK(f.result->error->message == "parameter var_t: 'soon' is not a Double");
+    CHECK(f.events.empty());
+  }
+}
+
+TEST_CASE("every shipped Task passes the engine's checks, and each of its aPlans starts with what the pool passes") {
+  const auto library = proto::Library::shipped(ACTIONPOOL_SOURCE_DIR);
+  engine::LibraryWorkTaskSource worktasks(library);
+  Fixture f;
+  utasks::register_hal_utasks(f.utasks);
+  engine::Interpreter interpreter(f.loop, f.robot, f.utasks, &worktasks);
+  int started = 0;
+  for (const auto& file : std::filesystem::directory_iterator(std::filesystem::path(ACTIONPOOL_SOURCE_DIR) / "tasks/tasks")) {
+    CAPTURE(file.path().string());
+    auto loaded = proto::load_task(file.path());
+    REQUIRE(loaded);
+    proto::Diagnostics diagnostics;
+    proto::resolve(*loaded.value, library, diagnostics);
+    REQUIRE_FALSE(diagnostics.has_errors());
+    const auto problems = engine::check_task(*loaded.value, {f.utasks, &worktasks});
+    CHECK(problems.empty());
+    for (const auto& entry : loaded.value->entries) {
+      if (!entry.action) continue;
+      CAPTURE(entry.filename);
+      int nodes = 0;
+      std::optional<engine::PlanResult> result;
+      auto run = interpreter.start(entry.action->plan, engine::plan_values(*loaded.value, entry),
+                                   [&](engine::PlanResult r) { result = std::move(r); },
+                                   [&](const engine::NodeEvent&) { ++nodes; });
+      f.loop.run_for(0.01);
+      // A plan refused at start ends before its first node; one that starts has entered STARTSTATE.
+      CHECK(nodes > 0);
+      if (result && result->error) CHECK(result->error->message.find("does not validate") == std::string::npos);
+      run->abort();
+      ++started;
+    }
+  }
+  CHECK(started >= 3);
 }
