@@ -63,8 +63,16 @@ case "$cmd" in
     sockets="-k $dir"
     if [ $(( ${#dir} + 20 )) -gt 107 ]; then sockets="-c unix_socket_directories=''"; fi
     started=0
+    # An existing data directory keeps its port, so running clients can reconnect after a
+    # stop/start; only when that port is taken (or there is none yet) is a new one chosen.
+    previous=""
+    if [ -f "$dir/port" ]; then previous=$(tr -dc 0-9 <"$dir/port"); fi
     for attempt in $(seq 1 20); do
-      port=$(( 20000 + (RANDOM * 32768 + RANDOM + $$) % 40000 ))
+      if [ "$attempt" = 1 ] && [ -n "$previous" ]; then
+        port=$previous
+      else
+        port=$(( 20000 + (RANDOM * 32768 + RANDOM + $$) % 40000 ))
+      fi
       port_free "$port" || continue
       if as_pg "$pgbin/pg_ctl" -D "$data" -l "$log" -w -t 60 \
           -o "-c listen_addresses=127.0.0.1 -p $port $sockets -c fsync=on -c max_connections=200" start >/dev/null 2>&1 9>&-; then

@@ -4,11 +4,26 @@
 
 #include <nlohmann/json.hpp>
 
+#include "actionpool/proto/text.hpp"
 #include "pg.hpp"
 
 namespace actionpool::worldmodel {
 
 using namespace detail;
+
+namespace {
+bool has_nul(const nlohmann::json& j) {
+  if (j.is_string()) return j.get_ref<const std::string&>().find('\0') != std::string::npos;
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key().find('\0') != std::string::npos || has_nul(it.value())) return true;
+  }
+  if (j.is_array())
+    for (const auto& v : j)
+      if (has_nul(v)) return true;
+  return false;
+}
+}  // namespace
 
 struct ExecutionLog::Impl {
   std::unique_ptr<pqxx::connection> conn;
@@ -19,8 +34,8 @@ ExecutionLog::ExecutionLog(ExecutionLog&&) noexcept = default;
 ExecutionLog& ExecutionLog::operator=(ExecutionLog&&) noexcept = default;
 ExecutionLog::~ExecutionLog() = default;
 
-Result<ExecutionLog> ExecutionLog::open(const std::string& url) {
-  auto c = connect(url, true);
+Result<ExecutionLog> ExecutionLog::open(const std::string& url, const DatabaseTimeouts& timeouts) {
+  auto c = connect(url, true, timeouts);
   if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
@@ -28,13 +43,20 @@ Result<ExecutionLog> ExecutionLog::open(const std::string& url) {
 }
 
 Result<std::int64_t> ExecutionLog::append(const LogEntry& e) {
-  if (!std::isfinite(e.time)) return make_error(ErrorCode::InvalidArgument, "execution log: time is not finite");
+  if (!std::isfinite(e.time) || std::fabs(e.time) > 1e11)
+    return make_error(ErrorCode::InvalidArgument, "execution log: time is not a finite number within +-1e11 s");
   if (e.resource.empty()) return make_error(ErrorCode::InvalidArgument, "execution log: resource is empty");
-  if (e.event.empty() || e.event.size() > 200)
-    return make_error(ErrorCode::InvalidArgument, "execution log: event must have 1 to 200 characters");
+  if (auto why = proto::check_text_field("resource", e.resource, 200))
+    return make_error(ErrorCode::InvalidArgument, "execution log: " + *why);
+  if (auto why = proto::check_text_field("event", e.event, 200))
+    return make_error(ErrorCode::InvalidArgument, "execution log: " + *why);
+  if (auto why = proto::text_problem(e.detail))  // JSON would keep \u0000, jsonb refuses it
+    return make_error(ErrorCode::InvalidArgument, "execution log: detail " + *why);
   auto detail_json = nlohmann::json::parse(e.detail, nullptr, false);
   if (detail_json.is_discarded() || !detail_json.is_object())
     return make_error(ErrorCode::InvalidArgument, "execution log: detail is not a JSON object");
+  if (has_nul(detail_json))  // PostgreSQL's jsonb cannot keep \u0000
+    return make_error(ErrorCode::InvalidArgument, "execution log: detail contains a NUL character (\\u0000)");
   try {
     pqxx::work w(*impl_->conn);
     auto r = w.exec_params1(

@@ -2,8 +2,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
+#include "actionpool/proto/text.hpp"
 #include "geometry.hpp"
 
 namespace actionpool::worldmodel {
@@ -15,7 +17,9 @@ Error invalid(std::string message) { return make_error(ErrorCode::InvalidArgumen
 
 std::string num(double v) {
   if (std::isnan(v)) return "NaN";
-  return std::to_string(v);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);  // 1e+300, not 301 digits
+  return buf;
 }
 }  // namespace
 
@@ -29,8 +33,11 @@ std::string_view to_string(Shape shape) { return kShapeNames.at(static_cast<std:
 
 Status validate(const Object& o) {
   if (o.id < 0) return invalid("id " + std::to_string(o.id) + " is negative");
-  if (o.name.size() > 200) return invalid("name is longer than 200 characters");
-  if (o.cls.empty() || o.cls.size() > 100) return invalid("class must have 1 to 100 characters");
+  if (auto why = proto::check_text_field("name", o.name, kMaxNameChars, true)) return invalid(*why);
+  if (auto why = proto::check_text_field("class", o.cls, kMaxClassChars)) return invalid(*why);
+  if (auto why = proto::text_problem(o.shape)) return invalid("shape " + *why);
+  for (const std::string& a : o.associations)
+    if (auto why = proto::check_text_field("association", a, kMaxNameChars)) return invalid(*why);
   if (o.id != kWorldId && o.node < 0) return invalid("node " + std::to_string(o.node) + " is not an object id");
   if (!parse_shape(o.shape))
     return invalid("shape '" + o.shape + "' is not one of cube, box, ball, cone, plane, cylinder");
@@ -43,6 +50,15 @@ Status validate(const Object& o) {
       {"speedG", o.speed.g},         {"time", o.time}};
   for (auto& [field, v] : finite)
     if (!std::isfinite(v)) return invalid(std::string(field) + " is not a finite number (" + num(v) + ")");
+  const std::pair<const char*, double> bounded[] = {
+      {"placeX", o.place.x}, {"placeY", o.place.y}, {"placeZ", o.place.z},
+      {"speedX", o.speed.x}, {"speedY", o.speed.y}, {"speedZ", o.speed.z}, {"speedG", o.speed.g}, {"time", o.time}};
+  for (std::size_t i = 0; i < std::size(bounded); ++i) {
+    const double limit = i < 3 ? kMaxCoordinate : i < 7 ? kMaxSpeed : kMaxTime;
+    if (std::fabs(bounded[i].second) > limit)
+      return invalid(std::string(bounded[i].first) + " is outside [-" + num(limit) + ", " + num(limit) + "] (" +
+                     num(bounded[i].second) + ")");
+  }
 
   const std::pair<const char*, double> non_negative[] = {
       {"placeX_var", o.place_var.x}, {"placeY_var", o.place_var.y}, {"placeZ_var", o.place_var.z},
@@ -52,9 +68,13 @@ Status validate(const Object& o) {
   for (auto& [field, v] : non_negative) {
     if (!std::isfinite(v)) return invalid(std::string(field) + " is not a finite number (" + num(v) + ")");
     if (v < 0) return invalid(std::string(field) + " is negative (" + num(v) + ")");
+    if (v > kMaxMagnitude) return invalid(std::string(field) + " is larger than " + num(kMaxMagnitude) + " (" + num(v) + ")");
   }
-  if (o.weight && (!std::isfinite(*o.weight) || *o.weight < 0))
-    return invalid("weight must be a finite number >= 0 (" + num(*o.weight) + ")");
+  if (std::fabs(o.place_var.xy) > kMaxMagnitude || std::fabs(o.place_var.xz) > kMaxMagnitude ||
+      std::fabs(o.place_var.yz) > kMaxMagnitude)
+    return invalid("a covariance (placeXY_var .. placeYZ_var) is larger than " + num(kMaxMagnitude));
+  if (o.weight && (!std::isfinite(*o.weight) || *o.weight < 0 || *o.weight > kMaxMagnitude))
+    return invalid("weight must be a number from 0 to " + num(kMaxMagnitude) + " (" + num(*o.weight) + ")");
   if (!(o.colour >= 0 && o.colour <= 1)) return invalid("colour (hue) must be in [0, 1] (" + num(o.colour) + ")");
   if (!(o.existence >= 0 && o.existence <= 1))
     return invalid("existence must be a probability in [0, 1] (" + num(o.existence) + ")");

@@ -15,7 +15,9 @@ Error invalid(std::string message) { return make_error(ErrorCode::InvalidArgumen
 
 Status check_gaussian(const char* what, const Gaussian1& g) {
   if (!std::isfinite(g.mean)) return invalid(std::string(what) + " mean is not a finite number");
-  if (!std::isfinite(g.var) || g.var < 0) return invalid(std::string(what) + " variance must be a finite number >= 0");
+  if (!std::isfinite(g.var) || g.var < 0 || g.var > kMaxMagnitude)
+    return invalid(std::string(what) + " variance must be a number from 0 to 1e12");
+  if (std::fabs(g.mean) > kMaxMagnitude) return invalid(std::string(what) + " mean is outside +-1e12");
   return {};
 }
 }  // namespace
@@ -24,6 +26,7 @@ Status validate(const Observation& o) {
   if (o.object < 0) return invalid("object id " + std::to_string(o.object) + " is negative");
   if (o.object == kWorldId) return invalid("the world (id 0) is the frame itself and cannot be observed");
   if (!std::isfinite(o.time)) return invalid("time is not a finite number");
+  if (std::fabs(o.time) > kMaxTime) return invalid("time is outside +-1e11 s (an object's time must stay usable)");
   const auto& s = o.sensor;
   if (!(s.p_detect > 0 && s.p_detect < 1)) return invalid("p_detect must be in (0, 1)");
   if (!(s.p_false_alarm > 0 && s.p_false_alarm < 1)) return invalid("p_false_alarm must be in (0, 1)");
@@ -32,6 +35,7 @@ Status validate(const Observation& o) {
     const auto& p = o.position->position;
     for (double m : p.mean)
       if (!std::isfinite(m)) return invalid("position is not a finite number");
+      else if (std::fabs(m) > kMaxCoordinate) return invalid("position is outside +-1e9 m");
     if (!is_covariance(to_matrix(p.cov))) return invalid("position covariance is not symmetric positive semi-definite");
     if (o.position->frame < 0) return invalid("position frame is not an object id");
   }
@@ -49,6 +53,8 @@ Status validate(const Observation& o) {
     const auto& v = *o.velocity;
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || !std::isfinite(v.g))
       return invalid("velocity is not a finite number");
+    if (std::fabs(v.x) > kMaxSpeed || std::fabs(v.y) > kMaxSpeed || std::fabs(v.z) > kMaxSpeed || std::fabs(v.g) > kMaxSpeed)
+      return invalid("velocity is outside +-1e4 m/s (rad/s)");
   }
   if (!o.detected && (o.position || o.heading || o.size || o.colour || o.velocity))
     return invalid("a miss (detected = false) carries no measurement");

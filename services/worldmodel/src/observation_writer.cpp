@@ -28,23 +28,27 @@ struct ObservationWriter::Impl {
 void ObservationWriter::Impl::write(std::vector<Observation>& batch) {
   auto r = model->observe(std::span<const Observation>(batch), opt.durable);
   if (!r.ok() && r.error().code == ErrorCode::Unavailable) r = model->observe(std::span<const Observation>(batch), opt.durable);  // once more: the connection may have been re-established
-  std::lock_guard lk(m);
-  ++stats.batches;
-  if (!r.ok()) {
-    stats.rejected += batch.size();
-    stats.last_error = r.error();
-    if (!pending_error) pending_error = r.error();
-    return;
+  {
+    std::lock_guard lk(m);
+    ++stats.batches;
+    if (!r.ok()) {
+      stats.rejected += batch.size();
+      stats.last_error = r.error();
+      if (!pending_error) pending_error = r.error();
+    } else {
+      stats.applied += r->applied;
+      stats.rejected += r->rejected.size();
+      if (!r->rejected.empty()) stats.last_error = r->rejected.back().second;
+    }
   }
-  stats.applied += r->applied;
-  stats.rejected += r->rejected.size();
-  if (!r->rejected.empty()) stats.last_error = r->rejected.back().second;
-  if (opt.on_reject) {
-    // The callback runs without our lock held by the caller's contract? It runs on this thread;
-    // keep it short. Unlock to let submit() go on meanwhile.
-    m.unlock();
+  // Every observation that is not applied reaches on_reject, also when the whole batch failed
+  // (the database is down): a counter alone hides 17,337 lost observations. The callback runs on
+  // the writer thread without our lock, so submit() goes on meanwhile.
+  if (!opt.on_reject) return;
+  if (!r.ok()) {
+    for (const Observation& o : batch) opt.on_reject(o, r.error());
+  } else {
     for (const auto& [i, e] : r->rejected) opt.on_reject(batch[i], e);
-    m.lock();
   }
 }
 

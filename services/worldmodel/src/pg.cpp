@@ -5,10 +5,23 @@
 
 namespace actionpool::worldmodel::detail {
 
-Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool migrate_schema) {
+std::string with_connect_timeout(const std::string& url, std::chrono::seconds timeout) {
+  if (url.find("connect_timeout") != std::string::npos || timeout.count() <= 0) return url;
+  const std::string param = "connect_timeout=" + std::to_string(timeout.count());
+  if (url.rfind("postgresql://", 0) == 0 || url.rfind("postgres://", 0) == 0)
+    return url + (url.find('?') == std::string::npos ? "?" : "&") + param;
+  return url.empty() ? param : url + " " + param;
+}
+
+Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool migrate_schema,
+                                                  const DatabaseTimeouts& timeouts) {
   std::unique_ptr<pqxx::connection> c;
   try {
-    c = std::make_unique<pqxx::connection>(url);
+    c = std::make_unique<pqxx::connection>(with_connect_timeout(url, timeouts.connect));
+    if (timeouts.statement.count() > 0 && url.find("statement_timeout") == std::string::npos) {
+      pqxx::nontransaction w(*c);
+      w.exec("SET statement_timeout = " + std::to_string(timeouts.statement.count()));
+    }
   } catch (const std::exception& e) {
     return db_error(e, "connecting to the world-model database");
   }
@@ -24,10 +37,21 @@ Error db_error(const std::exception& e, std::string_view doing) {
   while (!what.empty() && (what.back() == '\n' || what.back() == ' ')) what.pop_back();
   if (auto* sql = dynamic_cast<const pqxx::sql_error*>(&e)) {
     const std::string& state = sql->sqlstate();
-    // Class 23: integrity constraint violation; 22: data exception. The library validates first,
-    // so these mean input it did not foresee: still the caller's input.
-    if (state.rfind("23", 0) == 0 || state.rfind("22", 0) == 0)
-      return make_error(ErrorCode::InvalidArgument, std::string(doing) + ": refused by the database: " + what);
+    // Class 23: integrity constraint violation; 22: data exception; 54: program limit (index
+    // row size). The library validates first, so these mean input it did not foresee: still the
+    // caller's input, said in the library's words (raw server text names columns and bytes).
+    auto refused = [&](const char* why) {
+      return make_error(ErrorCode::InvalidArgument, std::string(doing) + ": refused: " + why);
+    };
+    if (state == "23502") return refused("a value is missing or not a number");
+    if (state == "23505") return refused("it already exists");
+    if (state == "23503") return refused("it refers to an object that does not exist");
+    if (state.rfind("23", 0) == 0) return refused("a value breaks a rule of the world model");
+    if (state == "22P05" || state == "22021") return refused("a text is not valid UTF-8 or contains NUL");
+    if (state == "22003") return refused("a number is out of range");
+    if (state.rfind("22", 0) == 0) return refused("a value is not valid for its field");
+    if (state.rfind("54", 0) == 0) return refused("a value is too large to store");
+    if (state == "57014") return unavailable(std::string(doing) + ": the database did not answer within the statement timeout");
   }
   return unavailable(std::string(doing) + ": " + what);
 }

@@ -3,12 +3,14 @@
 // Error values, and the objects table's row <-> Object mapping.
 #include <pqxx/pqxx>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "actionpool/worldmodel/change.hpp"
+#include "actionpool/worldmodel/database.hpp"
 #include "actionpool/worldmodel/error.hpp"
 #include "actionpool/worldmodel/migrations.hpp"
 #include "actionpool/worldmodel/object.hpp"
@@ -23,7 +25,12 @@ inline constexpr long long kWriterLock = 0x4150574D0002LL;
 inline constexpr const char* kChangeChannel = "wm_changes";
 
 Result<MigrationReport> migrate_on(pqxx::connection& c);
-Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool migrate);
+// Connects with timeouts (db/README.md "Timeouts"): connect_timeout is added to the URL unless it
+// names one, and the session's statement_timeout is set unless the URL's options set it.
+Result<std::unique_ptr<pqxx::connection>> connect(const std::string& url, bool migrate,
+                                                  const DatabaseTimeouts& timeouts = {});
+// url with connect_timeout=seconds added (URL or key=value form), unless it has one.
+std::string with_connect_timeout(const std::string& url, std::chrono::seconds timeout);
 
 // What a database exception means for the caller, with what we were doing.
 Error db_error(const std::exception& e, std::string_view doing);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "actionpool/proto/text.hpp"
 #include "pg.hpp"
 
 namespace actionpool::worldmodel {
@@ -19,8 +20,8 @@ PgStatsStore::PgStatsStore(PgStatsStore&&) noexcept = default;
 PgStatsStore& PgStatsStore::operator=(PgStatsStore&&) noexcept = default;
 PgStatsStore::~PgStatsStore() = default;
 
-Result<PgStatsStore> PgStatsStore::open(const std::string& url) {
-  auto c = connect(url, true);
+Result<PgStatsStore> PgStatsStore::open(const std::string& url, const DatabaseTimeouts& timeouts) {
+  auto c = connect(url, true, timeouts);
   if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
@@ -28,6 +29,7 @@ Result<PgStatsStore> PgStatsStore::open(const std::string& url) {
 }
 
 Result<std::optional<LearnedStat>> PgStatsStore::load(StatScope scope, std::string_view key) {
+  if (auto why = proto::check_text_field("statistics key", key, 500)) return make_error(ErrorCode::InvalidArgument, *why);
   try {
     pqxx::work w(*impl_->conn);
     auto r = w.exec_params("SELECT mean, variance, count FROM learned_stats WHERE scope = $1 AND key = $2",
@@ -54,10 +56,13 @@ Result<std::map<std::string, LearnedStat>> PgStatsStore::load_all(StatScope scop
 }
 
 Status PgStatsStore::save(StatScope scope, std::string_view key, const LearnedStat& s) {
-  if (key.empty() || key.size() > 500) return make_error(ErrorCode::InvalidArgument, "statistics key must have 1 to 500 characters");
+  if (auto why = proto::check_text_field("statistics key", key, 500))
+    return make_error(ErrorCode::InvalidArgument, *why);  // "goto\0evil" must not overwrite "goto"
   if (!std::isfinite(s.mean)) return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': mean is not finite");
   if (!std::isfinite(s.variance) || s.variance < 0)
     return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': variance must be finite and >= 0");
+  if (std::fabs(s.mean) > 1e12 || s.variance > 1e24)
+    return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': mean or variance is too large");
   if (s.count < 0) return make_error(ErrorCode::InvalidArgument, "statistics of '" + std::string(key) + "': count is negative");
   try {
     pqxx::work w(*impl_->conn);
@@ -74,6 +79,7 @@ Status PgStatsStore::save(StatScope scope, std::string_view key, const LearnedSt
 }
 
 Status PgStatsStore::erase(StatScope scope, std::string_view key) {
+  if (auto why = proto::check_text_field("statistics key", key, 500)) return make_error(ErrorCode::InvalidArgument, *why);
   try {
     pqxx::work w(*impl_->conn);
     w.exec_params("DELETE FROM learned_stats WHERE scope = $1 AND key = $2", std::string(to_string(scope)),

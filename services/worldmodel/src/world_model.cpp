@@ -177,7 +177,7 @@ WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 WorldModel::~WorldModel() = default;
 
 Result<WorldModel> WorldModel::open(const std::string& url, Options options) {
-  auto c = connect(url, options.migrate);
+  auto c = connect(url, options.migrate, options.timeouts);
   if (!c.ok()) return c.error();
   auto impl = std::make_unique<Impl>();
   impl->conn = std::move(c.value());
@@ -232,6 +232,10 @@ Result<std::vector<Object>> WorldModel::create_all(std::span<const Object> batch
       Object& o = objs[i];
       if (o.time == 0) o.time = now();
       if (o.id == kRobotId) return conflict(which(i) + "object id 1 is reserved for the robot (0 = world)");
+      // Explicit ids share the sequence with generated ones; bounded, they cannot exhaust it.
+      if (o.id > kMaxExplicitId)
+        return invalid(which(i) + "explicit object id " + std::to_string(o.id) + " is above " +
+                       std::to_string(kMaxExplicitId) + " (give 0 to have one assigned)");
       if (auto e = validate(o); !e.ok()) return make_error(e.error().code, which(i) + e.error().message);
       if (o.id != 0 && !explicit_ids.insert(o.id).second)
         return conflict(which(i) + "object id " + std::to_string(o.id) + " appears twice");

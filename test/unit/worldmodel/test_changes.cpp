@@ -1,5 +1,6 @@
 // Change events: gap-free sequence numbers in commit order, snapshot + changes for late joiners,
 // a feed woken by NOTIFY, pruning that tells a reader it fell behind.
+#include <atomic>
 #include <thread>
 
 #include "actionpool/worldmodel/change_feed.hpp"
@@ -59,22 +60,40 @@ TEST_CASE("the change feed wakes on NOTIFY and returns every change of another c
 
   const std::string url = f.db.url();
   constexpr int kWrites = 50;
+  // The writer starts once the reader is about to wait, and the reader waits far longer than the
+  // whole test may take: only a NOTIFY can wake it in time. (With LISTEN broken, next() returned
+  // on its short timeout and read the table, so the old version passed anyway.)
+  constexpr auto kWait = std::chrono::seconds(120);
+  std::atomic<bool> reader_waiting{false};
+  std::string writer_error;
   std::thread writer([&] {
-    auto m = wm::WorldModel::open(url).value();
-    for (int i = 0; i < kWrites; ++i) {
+    auto m = wm::WorldModel::open(url);
+    if (!m.ok()) {
+      writer_error = m.error().message;
+      return;
+    }
+    while (!reader_waiting) std::this_thread::yield();
+    for (int i = 0; i < kWrites && writer_error.empty(); ++i) {
       wm::Object o;
       o.node = 0;
-      REQUIRE(m.create(o).ok());
+      if (auto r = m->create(o); !r.ok()) writer_error = r.error().message;
     }
   });
   std::vector<wm::Change> seen;
-  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (seen.size() < kWrites && std::chrono::steady_clock::now() < deadline) {
-    auto r = feed.next(std::chrono::seconds(5));
-    REQUIRE_MESSAGE(r.ok(), r.error().message);
+  const auto started = std::chrono::steady_clock::now();
+  while (seen.size() < kWrites && std::chrono::steady_clock::now() - started < kWait) {
+    reader_waiting = true;
+    auto r = feed.next(kWait);
+    if (!r.ok()) {
+      FAIL_CHECK(r.error().message);
+      break;
+    }
     seen.insert(seen.end(), r->begin(), r->end());
   }
+  const auto took = std::chrono::steady_clock::now() - started;
   writer.join();
+  CHECK_MESSAGE(writer_error.empty(), writer_error);
+  CHECK(took < kWait / 2);  // woken by NOTIFY, not by the timeout
   REQUIRE(seen.size() == kWrites);
   for (std::size_t i = 0; i < seen.size(); ++i) {
     CHECK(seen[i].seq == static_cast<std::int64_t>(i + 1));

@@ -1,6 +1,7 @@
 // Two writers on two connections lose no update; the batched observation writer applies every
 // observation, in fewer transactions, with the same result as one by one; change numbers stay
 // gap-free under concurrency.
+#include <mutex>
 #include <thread>
 
 #include "actionpool/worldmodel/observation_writer.hpp"
@@ -17,22 +18,38 @@ TEST_CASE("two concurrent writers (two threads, two connections) lose no update"
   auto target = f.make("shared", 0, 0, 0);
   const std::string url = f.db.url();
   constexpr int kEach = 150;
+  // No REQUIRE or .value() on a thread: a failure there aborts the binary instead of being
+  // reported. Each worker records its first error; the test checks them after join().
+  std::string errors[2];
   auto worker = [&](int which) {
-    auto m = wm::WorldModel::open(url).value();
+    auto opened = wm::WorldModel::open(url);
+    if (!opened.ok()) {
+      errors[which] = opened.error().message;
+      return;
+    }
+    auto& m = opened.value();
     for (int i = 0; i < kEach; ++i) {
       auto r = m.update(counter.id, [](wm::Object& x) { *x.weight += 1; });
-      REQUIRE(r.ok());
+      if (!r.ok()) {
+        errors[which] = r.error().message;
+        return;
+      }
       wm::Observation obs;
       obs.object = target.id;
       obs.time = 2000 + i;
       obs.sensor = wm::ExistenceModel{0.9, 0.1};
       obs.detected = (i + which) % 2 == 0;
-      REQUIRE(m.observe(obs).ok());
+      if (auto seen = m.observe(obs); !seen.ok()) {
+        errors[which] = seen.error().message;
+        return;
+      }
     }
   };
   std::thread a(worker, 0), b(worker, 1);
   a.join();
   b.join();
+  CHECK_MESSAGE(errors[0].empty(), errors[0]);
+  CHECK_MESSAGE(errors[1].empty(), errors[1]);
   auto c = f.model.get(counter.id).value();
   CHECK(*c.weight == 2 * kEach);
   CHECK(c.version == 1 + 2 * kEach);
@@ -108,4 +125,41 @@ TEST_CASE("the observation writer batches commits and applies every observation 
     CHECK(o.place.x == Approx(x[t.id]).epsilon(1e-9));
     CHECK(o.place_var.x == Approx(var_x[t.id]).epsilon(1e-9));
   }
+}
+
+TEST_CASE("when the database goes away, every observation the writer drops reaches on_reject") {
+  WmFixture f("conc_outage");
+  auto target = f.make("seen", 0, 0, 0);
+  wm::ObservationWriter::Options opt;
+  opt.max_batch = 50;
+  std::mutex m;
+  std::size_t rejected = 0;
+  std::string last;
+  opt.on_reject = [&](const wm::Observation&, const wm::Error& e) {
+    std::lock_guard lk(m);
+    ++rejected;
+    last = e.message;
+  };
+  auto writer = wm::ObservationWriter::start(f.db.url(), opt);
+  REQUIRE(writer.ok());
+  // The outage: the server ends the writer's connection (as when it is killed).
+  f.db.exec("SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE datname = current_database()"
+            " AND pid <> pg_backend_pid()");
+  constexpr std::size_t kCount = 120;
+  for (std::size_t i = 0; i < kCount; ++i) {
+    wm::Observation o;
+    o.object = target.id;
+    o.time = 2000 + static_cast<double>(i);
+    o.sensor = wm::ExistenceModel{0.9, 0.1};
+    REQUIRE((*writer)->submit(o).ok());
+  }
+  const auto flushed = (*writer)->flush();
+  REQUIRE(!flushed.ok());  // the batch that met the outage failed as a whole
+  CHECK(flushed.error().code == wm::ErrorCode::Unavailable);
+  const auto stats = (*writer)->stats();
+  CHECK(stats.rejected > 0);
+  CHECK(stats.applied + stats.rejected == kCount);  // later batches may go through a new connection
+  std::lock_guard lk(m);
+  CHECK(rejected == stats.rejected);  // was 0: the count went up, the callback never came
+  CHECK_FALSE(last.empty());
 }

@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include "pg_cluster.hpp"
+#include "refusing_port.hpp"
 
 namespace wm = actionpool::worldmodel;
 
@@ -60,7 +61,8 @@ TEST_CASE("an applied migration that changed is refused") {
 }
 
 TEST_CASE("an unreachable database is a clear error, not a crash") {
-  auto r = wm::migrate("postgresql://postgres@127.0.0.1:1/nothing?connect_timeout=2");
+  const actionpool::test::RefusingPort refusing;  // bound, never listening: nothing can answer
+  auto r = wm::migrate("postgresql://postgres@127.0.0.1:" + std::to_string(refusing.port()) + "/nothing?connect_timeout=2");
   REQUIRE(!r.ok());
   CHECK(r.error().code == wm::ErrorCode::Unavailable);
   CHECK(r.error().message.find("connecting to the world-model database") == 0);

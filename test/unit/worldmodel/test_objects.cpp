@@ -185,6 +185,47 @@ TEST_CASE("bad input is refused with a clear error and changes nothing") {
     o.existence = 1.5;
     refused_create(o, ErrorCode::InvalidArgument, "existence must be a probability");
   }
+  SUBCASE("an explicit id above the bound (it would exhaust the id sequence)") {
+    o.id = std::numeric_limits<wm::Id>::max() - 1;
+    refused_create(o, ErrorCode::InvalidArgument, "explicit object id 9223372036854775806 is above 2147483647");
+    wm::Object later;
+    later.node = 0;
+    auto r = f.model.create(later);  // generated ids still work
+    REQUIRE(r.ok());
+    CHECK(r->id < 1000);
+  }
+  SUBCASE("NUL and invalid UTF-8 in text fields") {
+    o.name = std::string("lamp\0evil", 9);
+    refused_create(o, ErrorCode::InvalidArgument, "name contains a NUL byte");
+    o.name = "ok";
+    o.cls = "obj\xff";
+    refused_create(o, ErrorCode::InvalidArgument, "class is not valid UTF-8");
+    o.cls = "object";
+    o.associations = {std::string("a\0b", 3)};
+    refused_create(o, ErrorCode::InvalidArgument, "association contains a NUL byte");
+  }
+  SUBCASE("lengths count characters, not bytes") {
+    std::string cjk;
+    for (int i = 0; i < 100; ++i) cjk += "\xe6\x97\xa5";  // U+65E5, 3 bytes each
+    o.name = cjk;
+    auto r = f.model.create(o);
+    REQUIRE_MESSAGE(r.ok(), r.error().message);
+    CHECK(r->name == cjk);
+    return;  // this one changes the model
+  }
+  SUBCASE("finite values that would overflow later") {
+    o.speed.x = 1e300;
+    refused_create(o, ErrorCode::InvalidArgument, "speedX is outside");
+    o.speed.x = 0;
+    o.place.x = 1e300;
+    refused_create(o, ErrorCode::InvalidArgument, "placeX is outside");
+    o.place.x = 0;
+    o.time = 1e308;
+    refused_create(o, ErrorCode::InvalidArgument, "time is outside");
+    o.time = 0;
+    o.size_var = 1e300;
+    refused_create(o, ErrorCode::InvalidArgument, "size_var is larger than");
+  }
   SUBCASE("the robot's id") {
     o.id = 1;
     refused_create(o, ErrorCode::Conflict, "reserved");
@@ -230,4 +271,21 @@ TEST_CASE("bad input is refused with a clear error and changes nothing") {
     CHECK_THROWS(f.db.exec("UPDATE objects SET pic_front = 'hello'::bytea WHERE id = " + std::to_string(child.id)));
     CHECK(f.fingerprint() == before);
   }
+}
+
+TEST_CASE("a refusal by the database is said in the library's words, not the server's") {
+  WmFixture f("objects_words");
+  // A rule the library does not know (as a DBA might add): the server refuses the row.
+  f.db.exec("ALTER TABLE objects ADD CONSTRAINT dba_rule CHECK (place_x < 100)");
+  const std::string before = f.fingerprint();
+  wm::Object o;
+  o.node = 0;
+  o.place.x = 200;
+  auto r = f.model.create(o);
+  REQUIRE(!r.ok());
+  CHECK(r.error().code == ErrorCode::InvalidArgument);
+  CHECK_MESSAGE(r.error().message == "creating objects: refused: a value breaks a rule of the world model", r.error().message);
+  CHECK(r.error().message.find("dba_rule") == std::string::npos);
+  CHECK(r.error().message.find("violates") == std::string::npos);
+  CHECK(f.fingerprint() == before);
 }

@@ -92,3 +92,49 @@ TEST_CASE("the execution log appends and reads in order, and refuses UPDATE, DEL
   CHECK(!log.append(bad).ok());
   CHECK(log.read().value().size() == 2);
 }
+
+TEST_CASE("text with NUL or invalid UTF-8 is refused by the statistics store and the execution log") {
+  actionpool::test::PgTestDatabase db("stats_text");
+  auto store = wm::PgStatsStore::open(db.url());
+  REQUIRE(store.ok());
+  REQUIRE(store->save(wm::StatScope::Action, "goto", wm::LearnedStat{1.0, 0.5, 3}).ok());
+  // "goto\0evil" used to be truncated to "goto" and overwrite its statistics.
+  auto evil = store->save(wm::StatScope::Action, std::string_view("goto\0evil", 9), wm::LearnedStat{99.0, 0.5, 1});
+  REQUIRE(!evil.ok());
+  CHECK(evil.error().code == wm::ErrorCode::InvalidArgument);
+  CHECK(evil.error().message.find("statistics key contains a NUL byte") != std::string::npos);
+  auto kept = store->load(wm::StatScope::Action, "goto");
+  REQUIRE(kept.ok());
+  REQUIRE(kept->has_value());
+  CHECK((*kept)->mean == 1.0);
+  CHECK_FALSE(store->save(wm::StatScope::Action, "bad\xc3", wm::LearnedStat{1.0, 0.5, 1}).ok());
+  CHECK_FALSE(store->load(wm::StatScope::Action, std::string_view("goto\0", 5)).ok());
+  std::string key;
+  for (int i = 0; i < 400; ++i) key += "\xc3\xa4";  // 400 characters, 800 bytes: within 500 characters
+  CHECK(store->save(wm::StatScope::Action, key, wm::LearnedStat{1.0, 0.5, 1}).ok());
+
+  auto log = wm::ExecutionLog::open(db.url());
+  REQUIRE(log.ok());
+  wm::LogEntry e;
+  e.time = 1;
+  e.resource = "base";
+  e.event = std::string("start\0x", 7);
+  auto r = log->append(e);
+  REQUIRE(!r.ok());
+  CHECK(r.error().message == "execution log: event contains a NUL byte (at byte 5)");
+  e.event = "start";
+  e.resource = "b\xff" "ase";
+  CHECK_FALSE(log->append(e).ok());
+  e.resource = "base";
+  e.detail = R"({"note": "a\u0000b"})";
+  auto nul_detail = log->append(e);
+  REQUIRE(!nul_detail.ok());
+  CHECK(nul_detail.error().message.find("NUL") != std::string::npos);
+  CHECK(nul_detail.error().message.find("jsonb") == std::string::npos);  // our words, not the server's
+  e.detail = "{}";
+  e.time = 1e300;
+  CHECK_FALSE(log->append(e).ok());
+  auto all = log->read(0, 10);
+  REQUIRE(all.ok());
+  CHECK(all->empty());
+}

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "actionpool/worldmodel/database.hpp"
 #include "actionpool/worldmodel/error.hpp"
 
 namespace actionpool::worldmodel {
@@ -22,7 +23,7 @@ struct LogEntry {
 
 class ExecutionLog {
  public:
-  static Result<ExecutionLog> open(const std::string& url);
+  static Result<ExecutionLog> open(const std::string& url, const DatabaseTimeouts& timeouts = {});
 
   ExecutionLog(ExecutionLog&&) noexcept;
   ExecutionLog& operator=(ExecutionLog&&) noexcept;

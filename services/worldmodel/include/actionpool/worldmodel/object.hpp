@@ -71,7 +71,18 @@ struct Object {
   bool has_pic_front = false, has_pic_back = false;
 };
 
+// What the world model keeps (db/README.md "Bounds"). Finite values beyond these would overflow
+// later (a speed of 1e300 extrapolates to x = inf), so they are refused at the door.
+inline constexpr Id kMaxExplicitId = 2147483647;       // explicit ids on create: 2 .. 2^31-1
+inline constexpr double kMaxCoordinate = 1e9;          // |place|, |observed position| [m]
+inline constexpr double kMaxSpeed = 1e4;               // |speed x/y/z| [m/s], |speed g| [rad/s]
+inline constexpr double kMaxTime = 1e11;               // |time| [s since 1970] (about year 5100)
+inline constexpr double kMaxMagnitude = 1e12;          // variances, size, weight, shape_ratio
+inline constexpr std::size_t kMaxNameChars = 200;      // name; class 1..100; shape, associations
+inline constexpr std::size_t kMaxClassChars = 100;
+
 // Everything a stored object must satisfy; the message names the field (Table A.2 name).
+// Text must be valid UTF-8 without NUL; lengths count characters.
 Status validate(const Object& object);
 
 }  // namespace actionpool::worldmodel

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "actionpool/worldmodel/database.hpp"
 #include "actionpool/worldmodel/error.hpp"
 
 namespace actionpool::worldmodel {
@@ -23,7 +24,7 @@ struct LearnedStat {
 
 class PgStatsStore {
  public:
-  static Result<PgStatsStore> open(const std::string& url);
+  static Result<PgStatsStore> open(const std::string& url, const DatabaseTimeouts& timeouts = {});
 
   PgStatsStore(PgStatsStore&&) noexcept;
   PgStatsStore& operator=(PgStatsStore&&) noexcept;

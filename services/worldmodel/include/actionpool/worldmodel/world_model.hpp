@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "actionpool/worldmodel/change.hpp"
+#include "actionpool/worldmodel/database.hpp"
 #include "actionpool/worldmodel/error.hpp"
 #include "actionpool/worldmodel/frames.hpp"
 #include "actionpool/worldmodel/object.hpp"
@@ -46,6 +47,8 @@ class WorldModel {
     // Change records kept for readers that fall behind; older ones are pruned as writes go on
     // (a reader further behind gets Conflict and takes a snapshot). 0 keeps everything.
     std::int64_t keep_changes = 200000;
+    // Every call fails with Unavailable after these instead of hanging (db/README.md).
+    DatabaseTimeouts timeouts;
   };
 
   // Connects (postgresql:// URL or key=value string) and brings the schema up to date.
