@@ -103,6 +103,15 @@ TEST_CASE("no path: nothing visible, or the roadmap is cut") {
   const Planner p(LineMap({{{5, -10}, {5, 10}}}), rm, 0.2);
   CHECK(p.dropped_edges() == 1);
   CHECK_FALSE(p.plan({0, 0}, {10, 0}).has_value());
+  // Nothing visible: the start is boxed in by walls, so neither the goal nor any roadmap node can
+  // be seen from it, while the roadmap itself is intact.
+  Roadmap open_rm;
+  open_rm.nodes = {{1, {-5, 5}, ""}, {2, {5, 5}, ""}};
+  open_rm.edges = {{0, 1}};
+  const Planner boxed(LineMap({{{-1, -1}, {1, -1}}, {{1, -1}, {1, 1}}, {{1, 1}, {-1, 1}}, {{-1, 1}, {-1, -1}}}), open_rm, 0.2);
+  CHECK(boxed.dropped_edges() == 0);
+  CHECK_FALSE(boxed.plan({0, 0}, {5, 6}).has_value());
+  CHECK(boxed.plan({-5, 6}, {5, 6}).has_value());  // from outside the box the same goal is reachable
 }
 
 TEST_CASE("the planner's path is the shortest over the roadmap (brute force on random graphs)") {

@@ -88,6 +88,23 @@ TEST_CASE("obstacle objects block the beam, small ones do not") {
   // The table (x 1.6..2.4, y 0.2..1.8 rotated: width 1.6 along x, depth 0.8 along y -> y 0.6..1.4).
   const double ahead = sc.ranges[sc.ranges.size() / 2];
   CHECK(ahead == doctest::Approx(2.6 - 0.15 - 1.4).epsilon(0.01));
+  // The second half of the name: the same small object in the beam, as an obstacle and not.
+  for (const bool obstacle : {true, false}) {
+    CAPTURE(obstacle);
+    auto w = sim::parse_world(std::string("<World><Walls><Wall x1=\"5\" y1=\"-5\" x2=\"5\" y2=\"5\"/></Walls>"
+                                          "<Objects><Object id=\"10\" name=\"cup\" x=\"2\" y=\"0\" width=\"0.1\" "
+                                          "depth=\"0.1\" height=\"0.1\" obstacle=\"") +
+                              (obstacle ? "1" : "0") + "\"/></Objects></World>");
+    REQUIRE(w);
+    hal::VirtualLoop l;
+    auto p = simtest::params_for(sim::PlatformKind::Differential, {0.0, 0.0, 0.0});
+    p.sim.laser.noise = 0;
+    sim::SimRobot r(std::move(*w.value), p, l);
+    const auto s = r.laser()->scan();
+    const double straight = s.ranges[s.ranges.size() / 2];
+    if (obstacle) CHECK(straight == doctest::Approx(2.0 - 0.05 - 0.15).epsilon(0.01));
+    else CHECK(straight == doctest::Approx(5.0 - 0.15).epsilon(0.01));
+  }
 }
 
 TEST_CASE("the bumper reports contact") {
