@@ -92,6 +92,10 @@ TEST_CASE("two humans are never closer than the minimum distance: one track for 
       for (std::size_t b = a + 1; b < tr.tracks().size(); ++b)
         CHECK((tr.tracks()[a].filter.position() - tr.tracks()[b].filter.position()).norm() >= tr.params().min_human_distance);
   }
+  // One track, as the name says: no tracks at all would pass the distance check above.
+  CHECK(tr.params().min_human_distance > 0.3);
+  CHECK(tr.tracks().size() == 1);
+  CHECK(confirmed(tr) == 1);
 }
 
 TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast out of view") {

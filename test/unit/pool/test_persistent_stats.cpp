@@ -5,12 +5,12 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include "actionpool/pool/persistent_stats_store.hpp"
 #include "engine/fixtures.hpp"
 #include "pg_cluster.hpp"
+#include "refusing_port.hpp"
 
 using namespace actionpool;
 using namespace actionpool::test;
@@ -66,22 +66,9 @@ TEST_CASE("learned statistics written by one pool are the start values of the ne
   CHECK(sel->chosen->t_p == doctest::Approx(learned_plan));
 }
 
-// A loopback port that nothing listens on: bound by the kernel's choice, then released.
-int closed_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  REQUIRE(fd >= 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
-  socklen_t len = sizeof addr;
-  REQUIRE(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
 TEST_CASE("a database that cannot be reached is an error naming it, not a crash") {
-  const std::string url = "postgresql://postgres@127.0.0.1:" + std::to_string(closed_port()) + "/nowhere?connect_timeout=2";
+  const RefusingPort refusing;  // held for the whole test: nothing else can listen there
+  const std::string url = "postgresql://postgres@127.0.0.1:" + std::to_string(refusing.port()) + "/nowhere?connect_timeout=2";
   auto r = pool::PersistentStatsStore::open(url);
   REQUIRE(!r.ok());
   CHECK(r.error().code == worldmodel::ErrorCode::Unavailable);
