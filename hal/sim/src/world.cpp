@@ -64,7 +64,7 @@ namespace {
 constexpr long long kMinInteger = std::numeric_limits<long long>::min();
 constexpr long long kMaxInteger = std::numeric_limits<long long>::max();
 constexpr long long kMaxRoadmapId = std::numeric_limits<int>::max();
-constexpr long long kMaxWorldId = 9007199254740991;  // 2^53 - 1: exact as a double, room above for places
+constexpr long long kMaxWorldId = 2147483647;  // 2^31 - 1, the world model's bound on explicit ids (db/README.md)
 
 std::string_view trimmed(std::string_view v) {
   while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
