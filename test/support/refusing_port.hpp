@@ -33,6 +33,9 @@ class RefusingPort {
 
   int port() const { return port_; }
 
+ protected:
+  int fd() const { return fd_; }
+
  private:
   int fd_ = -1;
   int port_ = 0;
