@@ -244,6 +244,7 @@ hal::Estimate BaseResource::estimate(const hal::ResourceState& from, const hal::
 std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& target, hal::ReserveDone done) {
   if (run_ && !run_->over) finish(run_, proto::Error{"base: superseded by a new reservation", proto::Severity::Fatal, "base"});
   auto run = std::make_shared<Run>(params_.avoidance, driver_.limits());
+  run->avoidance.set_map(&planner_->map());  // scan points off the map are people
   run->target = target;
   run->done = std::move(done);
   run->object = target.object_id.has_value() && !target.is_self();
@@ -356,11 +357,15 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
   const double v_goal = std::sqrt(2 * params_.decel * std::max(0.0, remaining - 0.5 * run->sx));
   Twist wish;
   if (lim.holonomic) {
+    // Face the motion (issue 11: the laser sees 240° ahead, so moving sideways or backwards is
+    // moving blind): turn towards the waypoint while translating, slowing the translation the
+    // farther it points from straight ahead; the goal's heading is taken on the spot at the end.
     const double v = std::min({lim.max_speed, v_goal + 0.05});
-    wish.vx = v * std::cos(bearing);
-    wish.vy = std::clamp(v * std::sin(bearing), -lim.max_lateral, lim.max_lateral);
-    const double want = run->has_theta ? run->theta : th;
-    wish.omega = std::clamp(params_.heading_gain * wrap_angle(want - th), -lim.max_omega, lim.max_omega);
+    const double k = std::clamp((params_.omni_blind_bearing - std::abs(bearing)) /
+                                    (params_.omni_blind_bearing - params_.omni_full_bearing), 0.0, 1.0);
+    wish.vx = v * k * std::cos(bearing);
+    wish.vy = std::clamp(v * k * std::sin(bearing), -lim.max_lateral, lim.max_lateral);
+    wish.omega = std::clamp(params_.heading_gain * 1.5 * bearing, -lim.max_omega, lim.max_omega);
   } else if (std::abs(bearing) > params_.turn_in_place) {
     wish.omega = std::clamp(params_.heading_gain * 1.5 * bearing, -lim.max_omega, lim.max_omega);
   } else {

@@ -84,7 +84,10 @@ void Planner::add_corner_nodes() {
   }
   const double step = std::clamp(opt_.corner_step, 0.05, M_PI / 2);
   taut_sin_ = std::sin(step / 2);
+  // Nodes keep corner_clearance more than the planning radius where they can (a path that grazes
+  // a door jamb at the planning radius sets the avoidance off); else just the planning radius.
   const double R = (radius_ + 0.005) / std::cos(step / 2);
+  const double R_wide = (radius_ + std::max(0.0, opt_.corner_clearance)) / std::cos(step / 2);
   for (auto& v : verts) {
     std::sort(v.dirs.begin(), v.dirs.end());
     // The largest free sector between consecutive wall directions (cyclic).
@@ -98,7 +101,9 @@ void Planner::add_corner_nodes() {
     const int m = static_cast<int>(std::ceil(span / step - 1e-9));
     for (int i = 0; i <= m; ++i) {
       const double a = from + M_PI / 2 + (m > 0 ? span * i / m : 0.0);
-      const Vec2 q = v.p + Vec2{R * std::cos(a), R * std::sin(a)};
+      const Vec2 dir{std::cos(a), std::sin(a)};
+      Vec2 q = v.p + dir * R_wide;
+      if (!point_free(q)) q = v.p + dir * R;
       const bool outside = q.x < lo.x || q.y < lo.y || q.x > hi.x || q.y > hi.y;
       if ((opt_.inside_extent && outside) || !point_free(q)) continue;
       bool dup = false;

@@ -76,6 +76,7 @@ SimRobot::SimRobot(World world, SimRobotParams params, hal::EventLoop& loop)
   popt.visibility_graph = params_.visibility_graph;
   popt.body_radius = params_.sim.platform.radius;
   popt.inside_extent = true;
+  popt.corner_clearance = 0.08;
   auto planner = std::make_shared<rtl::Planner>(rtl::LineMap(sim_->world().obstacle_segments(), r + 0.1),
                                                 sim_->world().roadmap, r, popt);
   base_ = std::make_unique<rtl::BaseResource>(loop, dev_->motion, std::move(planner), params_.base, world_);

@@ -46,10 +46,15 @@ int main(int argc, char** argv) {
       cfg.drives = n;
       cfg.seed = seed;
       cfg.people = people;
+      if (const char* tr = std::getenv("DRIVE_TRACE")) cfg.trace = std::atoi(tr);
+      if (const char* only = std::getenv("DRIVE_WORLD"); only && std::string(only) != w.name) continue;
+      if (std::getenv("DRIVE_PEOPLE_ONLY") && !people) continue;
+      int index = 0;
       const auto drives = drive_audit::run(*loaded.value, cfg, [&](const drive_audit::Drive& d) {
-        if (!d.ok || d.contact)
-          std::fprintf(stderr, "  %s%s: (%.2f, %.2f) -> (%.2f, %.2f) est %.1f actual %.1f contact=%d min_human=%.3f panics=%d %s\n",
-                       w.name, people ? "" : " (no people)", d.start.x, d.start.y, d.goal.x, d.goal.y, d.estimate,
+        const int i = index++;
+        if (!d.ok || d.contact || cfg.trace >= 0)
+          std::fprintf(stderr, "  #%d %s%s: (%.2f, %.2f) -> (%.2f, %.2f) est %.1f actual %.1f contact=%d min_human=%.3f panics=%d %s\n",
+                       i, w.name, people ? "" : " (no people)", d.start.x, d.start.y, d.goal.x, d.goal.y, d.estimate,
                        d.actual, d.contact, d.min_human, d.panics, d.error.c_str());
       });
       const auto s = drive_audit::summarise(drives);

@@ -106,6 +106,7 @@ struct Config {
   std::uint64_t seed = 1;
   bool people = true;
   double limit = 900;  // [s] of simulated time per drive before the audit gives up on it
+  int trace = -1;      // print the state of this drive (index) every 0.5 s to stderr
 };
 
 struct Drive {
@@ -224,9 +225,24 @@ std::vector<Drive> run(sim::World world, const Config& cfg, OnDrive&& on_drive) 
     return false;
   };
   Drive* current = nullptr;
+  double next_trace = 0;
+  std::size_t out_count = 0;
   simu.on_step([&] {
     if (!current) return;
     const auto tp = simu.true_pose();
+    if (cfg.trace == static_cast<int>(out_count) && simu.time() >= next_trace) {
+      next_trace = simu.time() + 0.5;
+      const auto dr = robot.base().drive();
+      std::fprintf(stderr, "t=%.1f pose=(%.2f,%.2f,%.2f) v=(%.2f,%.2f,%.2f) mode=%s zone=%s stress=%.1f wp=%zu/%zu",
+                   simu.time(), tp.x, tp.y, tp.theta, simu.true_velocity().x, simu.true_velocity().y,
+                   simu.true_velocity().theta, std::string(rtl::to_string(dr.mode)).c_str(),
+                   std::string(rtl::to_string(dr.zone)).c_str(), dr.stress, dr.waypoint, dr.path.points.size());
+      for (const auto& h : simu.humans())
+        if (h.present) std::fprintf(stderr, " H(%.2f,%.2f v%.1f)", h.body.x, h.body.y, h.speed);
+      if (const auto* av = robot.base().avoidance())
+        for (const auto& t : av->people()) std::fprintf(stderr, " T(%.2f,%.2f %.2f,%.2f)", t.x, t.y, t.vx, t.vy);
+      std::fprintf(stderr, "\n");
+    }
     for (const auto& h : simu.humans()) {
       if (!h.present) continue;
       for (const auto& l : h.legs) {
@@ -276,6 +292,7 @@ std::vector<Drive> run(sim::World world, const Config& cfg, OnDrive&& on_drive) 
     res.reset();
     on_drive(d);
     out.push_back(d);
+    out_count = out.size();
   }
   return out;
 }

@@ -122,10 +122,23 @@ TEST_CASE("very close: stop and turn until the way ahead is clear, then go ahead
   CHECK(steps * 0.05 * speed == doctest::Approx(p.go_ahead_distance).epsilon(0.2));
 }
 
-TEST_CASE("very very close: stop, back up a little and turn more than 45 degrees") {
+TEST_CASE("very very close with a 360° scanner: stop, back up a little and turn more than 45 degrees") {
   const AvoidanceParams p;
   Avoidance av(p, limits());
-  Twist out = av.update(wall_ahead(0.03, -0.3, 0.8), kWish, 0.0);
+  auto all_round = [](double surface) {  // a scanner that sees behind the robot too
+    hal::LaserScan s;
+    s.range_max = 5.6;
+    const int n = 1000;
+    s.angle_increment = 2 * M_PI / n;
+    s.angle_min = -M_PI;
+    const LineMap map({{{kR + surface, -0.3}, {kR + surface, 0.8}}});
+    for (int i = 0; i < n; ++i) {
+      const double a = s.angle_min + i * s.angle_increment;
+      s.ranges.push_back(static_cast<float>(map.ray_cast({0, 0}, {std::cos(a), std::sin(a)}, s.range_max)));
+    }
+    return s;
+  };
+  Twist out = av.update(all_round(0.03), kWish, 0.0);
   CHECK(av.zone() == Zone::VeryVeryClose);
   CHECK(av.mode() == AvoidMode::BackUp);
   CHECK(out.vx < 0);
@@ -134,7 +147,7 @@ TEST_CASE("very very close: stop, back up a little and turn more than 45 degrees
   while (av.mode() == AvoidMode::BackUp && t < 20) {
     t += 0.05;
     backed += -last.vx * 0.05;
-    last = av.update(wall_ahead(0.03 + backed, -0.3, 0.8), kWish, t);
+    last = av.update(all_round(0.03 + backed), kWish, t);
   }
   CHECK(av.mode() == AvoidMode::TurnAway);
   CHECK(backed == doctest::Approx(p.backup_distance).epsilon(0.3));
@@ -147,6 +160,43 @@ TEST_CASE("very very close: stop, back up a little and turn more than 45 degrees
   }
   CHECK(av.mode() == AvoidMode::Follow);
   CHECK(turned > M_PI / 4);
+}
+
+TEST_CASE("very very close with the 240° laser: never back up blind, turn away on the spot") {
+  const AvoidanceParams p;
+  Avoidance av(p, limits());
+  Twist out = av.update(wall_ahead(0.03, -0.3, 0.8), kWish, 0.0);
+  CHECK(av.zone() == Zone::VeryVeryClose);
+  CHECK(av.mode() == AvoidMode::TurnAway);
+  CHECK(out.vx == 0.0);
+  CHECK(out.omega < 0);
+  double t = 0, turned = 0;
+  Twist last = out;
+  while (av.mode() == AvoidMode::TurnAway && t < 40) {
+    t += 0.05;
+    turned += std::abs(last.omega) * 0.05;
+    CHECK(last.vx >= 0.0);
+    last = av.update(scan_of({}), kWish, t);
+  }
+  CHECK(av.mode() == AvoidMode::Follow);
+  CHECK(turned > M_PI / 4);
+}
+
+TEST_CASE("no translation outside the laser's field of view, whatever the wish") {
+  Avoidance av(AvoidanceParams{}, [] {
+    DriveLimits l = limits();
+    l.holonomic = true;
+    l.max_lateral = 0.4;
+    return l;
+  }());
+  // Free space all round; sideways (90°) and backwards wishes are not driven, 30° is.
+  const auto free = scan_of({});
+  Twist side = av.update(free, {0, 0.3, 0}, 0.0);
+  CHECK(std::hypot(side.vx, side.vy) < 1e-9);
+  Twist back = av.update(free, {-0.3, 0, 0}, 0.1);
+  CHECK(std::hypot(back.vx, back.vy) < 1e-9);
+  Twist ahead = av.update(free, {0.3 * std::cos(0.5), 0.3 * std::sin(0.5), 0}, 0.2);
+  CHECK(std::hypot(ahead.vx, ahead.vy) == doctest::Approx(0.3));
 }
 
 TEST_CASE("stress rises while avoiding, falls in free space, and triggers the three panic reactions in turn") {

@@ -21,7 +21,7 @@ std::vector<double> run(std::uint64_t seed) {
   for (const auto& goal : {simtest::pose_target(12.0, 2.5), simtest::pose_target(20.0, 9.5)}) {
     const auto out = simtest::drive(loop, robot.base(), goal, 200);
     REQUIRE(out.reported);
-    CHECK(!out.error);
+    CHECK_MESSAGE(!out.error, (out.error ? out.error->message : ""));
   }
   trace.push_back(robot.laser()->scan().ranges[300]);
   return trace;

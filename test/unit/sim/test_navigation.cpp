@@ -19,8 +19,9 @@ TEST_CASE("MARY reaches the goal while the visitor crosses its path, without a c
   const auto out = drive(loop, *robot.resource("base"), pose_target(6.8, 3.0), 120);
   REQUIRE(out.reported);
   CHECK_MESSAGE(!out.error, (out.error ? out.error->message : ""));
-  CHECK(avoided);                         // the human really was in the way ...
-  CHECK(sim.min_human_clearance() < 0.5);  // ... and close
+  CHECK(avoided);                          // the human really was in the way ...
+  CHECK(sim.min_human_clearance() > 0.3);  // ... and kept at 0.3 m or more (issue 11)
+  CHECK(sim.min_human_clearance() < 1.5);  // ... though close
   CHECK(sim.collisions() == 0);
   CHECK(sim.min_clearance() > 0.0);
   MESSAGE("MARY: reached in " << out.time << " s, min clearance to anything " << sim.min_clearance()

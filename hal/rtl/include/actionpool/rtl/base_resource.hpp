@@ -27,6 +27,8 @@ struct BaseParams {
   double waypoint_tolerance = 0.3; // [m]
   double heading_gain = 1.5;       // [1/s]
   double turn_in_place = 0.7;      // differential: turn on the spot above this bearing [rad]
+  double omni_full_bearing = 0.35; // omni: full speed while the waypoint is within this bearing [rad]
+  double omni_blind_bearing = 1.2; // omni: no translation beyond this bearing (turn first) [rad]
   double decel = 0.4;              // slow down before the goal [m/s^2]
   double timeout_factor = 4.0, timeout_min = 60.0;  // give up after max(min, factor × estimate)
   AvoidanceParams avoidance;

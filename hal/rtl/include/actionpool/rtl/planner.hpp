@@ -51,6 +51,7 @@ struct PlannerOptions {
   bool visibility_graph = false;  // corner nodes + every free node pair as an edge (else roadmap edges)
   double corner_step = 0.7854;    // angular step of the corner polygons [rad] (45°)
   bool inside_extent = false;     // corner nodes only inside the walls' bounding box (a building)
+  double corner_clearance = 0.0;  // corner nodes this much beyond the planning radius where it fits [m]
   double body_radius = 0;         // the robot's own radius (<= planning radius); 0: the same
   double escape_max = 0.6;        // how far to look for a free point from inside the inflation [m]
 };
