@@ -18,6 +18,10 @@ struct BaseResource::Run {
   Path path;
   std::size_t waypoint = 1;
   double started = 0, last_replan = 0, deadline = 0;
+  double model_time = 0;        // the uncorrected estimate at reserve() (for the learned correction)
+  bool was_paused = false;      // paused or re-targeted: not a clean observation
+  double last_progress = 0;     // when the remaining way last shrank
+  double best_remaining = 1e18;
   bool paused = false, over = false;
   hal::EventLoop::TimerId timer = 0;
   Avoidance avoidance;
@@ -171,19 +175,62 @@ std::optional<Vec2> BaseResource::resolve(const hal::Target& t, double* theta, b
   return Vec2{t.location[0], t.location[1]};
 }
 
-hal::Estimate BaseResource::to_estimate(const PathCost& c, bool holo, double theta0, bool has_theta, double theta) const {
+hal::Estimate BaseResource::to_estimate(const PathCost& c, bool /*holo*/, double theta0, bool has_theta, double theta) const {
+  // Both platforms face their motion (the omni one too, since issue 11): the first turn is made on
+  // the spot down to turn_while_moving, interior turns while moving, the goal heading on the spot.
   hal::Estimate e;
-  double turn = 0;
-  if (holo) {  // turns while it drives: the slower of the two
-    turn = has_theta ? std::abs(wrap_angle(theta - theta0)) : 0.0;
-    e.time = std::max(c.length / params_.nominal_speed, turn / params_.turn_rate);
-  } else {
-    if (!c.degenerate) turn = std::abs(wrap_angle(c.first_heading - theta0)) + c.interior_turn;
-    if (has_theta) turn += std::abs(wrap_angle(theta - (c.degenerate ? theta0 : c.last_heading)));
-    e.time = c.length / params_.nominal_speed + turn / params_.turn_rate;
+  const double free = params_.turn_while_moving;
+  double on_spot = 0, turn = 0;
+  if (!c.degenerate) {
+    const double first = std::abs(wrap_angle(c.first_heading - theta0));
+    on_spot += std::max(0.0, first - free);
+    turn += first + c.interior_turn;
   }
-  e.variance = params_.var_per_metre * c.length + params_.var_per_rad * turn;
+  if (has_theta) {
+    const double last = std::abs(wrap_angle(theta - (c.degenerate ? theta0 : c.last_heading)));
+    on_spot += last;
+    turn += last;
+  }
+  const double moving = c.degenerate ? 0.0 : params_.start_stop_time;
+  e.time = c.length / params_.nominal_speed + moving + on_spot / params_.turn_rate +
+           params_.interior_turn_cost * c.interior_turn;
+  const double sdl = params_.sd_per_metre * c.length;
+  e.variance = params_.var_per_metre * c.length + sdl * sdl + params_.var_per_rad * turn;
   return e;
+}
+
+void BaseResource::correct(hal::Estimate& e, Vec2 start, Vec2 goal, const EstimateCorrection& c,
+                           const std::vector<Vec2>& people) const {
+  const double k = std::exp(c.log_mean);
+  e.time *= k;
+  e.variance = e.variance * k * k + e.time * e.time * c.log_var;
+  const double near2 = params_.person_near * params_.person_near;
+  for (const Vec2& p : people)
+    if (point_segment_distance_sq(p, start, goal) < near2) e.variance += params_.var_per_person;
+}
+
+EstimateCorrection BaseResource::estimate_correction() const {
+  std::lock_guard lock(stats_mu_);
+  return correction_;
+}
+
+void BaseResource::set_estimate_correction(const EstimateCorrection& c) {
+  std::lock_guard lock(stats_mu_);
+  correction_ = c;
+}
+
+void BaseResource::observe(double model_time, double actual_time) {
+  if (!(model_time > 0.5) || !(actual_time > 0)) return;
+  const double x = std::log(actual_time / model_time);
+  std::lock_guard lock(stats_mu_);
+  auto& c = correction_;
+  // The first observations count more (a new robot or floor converges quickly), then lambda.
+  const double lam = std::max(params_.correction_lambda, 1.0 / static_cast<double>(c.count + 2));
+  const double d = x - c.log_mean;
+  c.log_mean += lam * d;
+  c.log_var = (1 - lam) * (c.log_var + lam * d * d);
+  c.log_var = std::max(c.log_var, 0.0025);  // never below a 5 % spread
+  ++c.count;
 }
 
 void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<const hal::Target* const> targets,
@@ -192,6 +239,13 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
   const double theta0 = from.pose.size() > 2 ? from.pose[2] : 0.0;
   std::optional<Planner::Search> search;  // one Dijkstra per selection, only if some line is blocked
   const bool holo = driver_.limits().holonomic;
+  EstimateCorrection corr;
+  std::vector<Vec2> people;
+  {
+    std::lock_guard lock(stats_mu_);
+    corr = correction_;
+    if (loop_.now() - people_stamp_ < 10.0) people = people_;
+  }
   // A start inside the planner's inflation (where the robot still fits) is escaped first, exactly
   // as the drive's path does (Planner::path).
   Vec2 origin = start;
@@ -231,6 +285,7 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
       continue;
     }
     out[i] = to_estimate(*c, holo, theta0, has_theta, theta);
+    correct(out[i], start, *goal, corr, people);
   }
 }
 
@@ -281,6 +336,9 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
   }
   run->path = std::move(*path);
   const hal::Estimate e = estimate(state(), target);
+  const double k = std::exp(estimate_correction().log_mean);
+  run->model_time = e.reachable && k > 0 ? e.time / k : 0.0;
+  run->last_progress = run->started;
   run->deadline = run->started + std::max(params_.timeout_min, params_.timeout_factor * e.time);
   run->timer = loop_.post([this, run] { tick(run); });
   return std::make_unique<BaseReservation>(*this, run);
@@ -289,6 +347,8 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
 void BaseResource::finish(const std::shared_ptr<Run>& run, proto::Status status) {
   if (run->over) return;
   run->over = true;
+  if (status.ok() && run->done && !run->was_paused && !run->object && run->model_time > 0)
+    observe(run->model_time, loop_.now() - run->started);
   loop_.cancel(run->timer);
   driver_.set_velocity({});
   auto done = std::move(run->done);
@@ -301,6 +361,7 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
   const double now = loop_.now();
   run->timer = loop_.call_at(now + params_.control_period, [this, run] { tick(run); });
   if (run->paused) {
+    run->was_paused = true;
     driver_.set_velocity({});
     return;
   }
@@ -320,9 +381,18 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
     }
   }
   if (now > run->deadline) {
+    // Say why: a person in the way, no progress (stuck), or too slow.
     std::ostringstream m;
     m << "base: did not reach (" << run->goal.x << ", " << run->goal.y << ") within " << (run->deadline - run->started)
-      << " s";
+      << " s: ";
+    const auto& av = run->avoidance;
+    if (av.blocked_by_person() || av.mode() == AvoidMode::YieldAside || av.mode() == AvoidMode::YieldWait)
+      m << "blocked by a person (yielded " << av.yields() << " times)";
+    else if (now - run->last_progress > 10.0)
+      m << "stuck for " << (now - run->last_progress) << " s (avoidance " << to_string(av.mode()) << ", zone "
+        << to_string(av.zone()) << ", " << av.panics() << " panics)";
+    else
+      m << "still under way, slower than the estimate";
     return finish(run, proto::Error{m.str(), proto::Severity::Fatal, "base"});
   }
 
@@ -352,6 +422,7 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
   const Vec2 wp = pts[std::min(run->waypoint, pts.size() - 1)];
   double remaining = distance(p, wp);
   for (std::size_t k = run->waypoint; k + 1 < pts.size(); ++k) remaining += distance(pts[k], pts[k + 1]);
+  if (remaining < run->best_remaining - 0.05) run->best_remaining = remaining, run->last_progress = now;
   const double bearing = wrap_angle(std::atan2(wp.y - p.y, wp.x - p.x) - th);
   // Slow down so the robot can stop at the goal (v^2 = 2 a d).
   const double v_goal = std::sqrt(2 * params_.decel * std::max(0.0, remaining - 0.5 * run->sx));
@@ -374,6 +445,13 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
   }
   const Twist cmd = run->avoidance.update(driver_.scan(), wish, now, remaining);
   driver_.set_velocity(cmd);
+  {  // the people seen, for the variance of later estimates
+    std::lock_guard lock(stats_mu_);
+    people_.clear();
+    for (const auto& t : run->avoidance.people())
+      if (now - t.seen < 2.0) people_.push_back({t.x, t.y});
+    people_stamp_ = now;
+  }
 }
 
 BaseResource::Drive BaseResource::drive() const {

@@ -259,7 +259,9 @@ std::vector<Drive> run(sim::World world, const Config& cfg, OnDrive&& on_drive) 
     if (rtl::distance(d.start, d.goal) < 0.5) continue;
     auto rl = ref.length(d.start, d.goal);
     if (!rl) continue;
-    if (near_human(d.start, body + 0.6)) continue;
+    // Not onto a person: a start or target within a body and 0.9 m of someone standing or walking
+    // there now is not a reachable target while they are there.
+    if (near_human(d.start, body + 0.6) || near_human(d.goal, body + 0.9)) continue;
     d.ref_length = *rl;
     d.start_theta = ut(rng);
     simu.set_pose({d.start.x, d.start.y, d.start_theta});

@@ -65,26 +65,35 @@ TEST_CASE("estimate_batch equals per-target estimate, for thousands of targets")
   }
 }
 
-TEST_CASE("the base estimate is path length / nominal speed + turning time") {
+TEST_CASE("the base estimate is path length / nominal speed + start/stop + the turning on the spot") {
   hal::VirtualLoop loop;
   const auto world = simtest::shipped_world("office.xml");
   sim::SimRobot robot(world, simtest::params_for(sim::PlatformKind::Differential, {1.5, 6.0, 0.0}), loop);
   auto& base = robot.base();
   const auto& bp = base.params();
+  const auto corr = base.estimate_correction();  // nothing learnt yet: the prior
+  CHECK(corr.count == 0);
+  CHECK(corr.log_mean == 0.0);
   // Straight ahead down the corridor, no turning.
   const hal::Estimate e = base.estimate({{1.5, 6.0, 0.0}, {}, 0}, simtest::pose_target(10.0, 6.0));
-  CHECK(e.time == doctest::Approx(8.5 / bp.nominal_speed));
-  CHECK(e.variance == doctest::Approx(bp.var_per_metre * 8.5));
-  // Facing backwards: add half a turn.
+  const double t = 8.5 / bp.nominal_speed + bp.start_stop_time;
+  CHECK(e.time == doctest::Approx(t));
+  // The variance grows with the length (and its square) and with the learned spread of the ratio.
+  const double sdl = bp.sd_per_metre * 8.5;
+  CHECK(e.variance == doctest::Approx(bp.var_per_metre * 8.5 + sdl * sdl + t * t * corr.log_var));
+  // Facing backwards: the part of the half turn beyond what is turned while moving, on the spot.
   const hal::Estimate back = base.estimate({{1.5, 6.0, M_PI}, {}, 0}, simtest::pose_target(10.0, 6.0));
-  CHECK(back.time == doctest::Approx(8.5 / bp.nominal_speed + M_PI / bp.turn_rate));
+  CHECK(back.time == doctest::Approx(t + (M_PI - bp.turn_while_moving) / bp.turn_rate));
+  // Twice as far: the variance grows faster than the length (the error grows with the length).
+  const hal::Estimate far = base.estimate({{1.5, 6.0, 0.0}, {}, 0}, simtest::pose_target(18.5, 6.0));
+  CHECK(far.variance > 2 * e.variance);
   // Into office A: over the roadmap, longer than the straight line.
   const auto path = base.planner().plan({1.5, 6.0}, {12.0, 2.5});
   REQUIRE(path);
   CHECK_FALSE(path->direct);
   const hal::Estimate via = base.estimate({{1.5, 6.0, 0.0}, {}, 0}, simtest::pose_target(12.0, 2.5));
   CHECK(via.time > path->length / bp.nominal_speed);
-  CHECK(via.time < path->length / bp.nominal_speed + 2 * M_PI / bp.turn_rate);
+  CHECK(via.time < path->length / bp.nominal_speed + bp.start_stop_time + 2 * M_PI / bp.turn_rate);
   // The robot itself: nothing to reserve.
   hal::Target self;
   self.object_id = hal::kRobotId;
@@ -158,4 +167,43 @@ TEST_CASE("PTU: an object target is looked at from the robot's pose, and followe
   REQUIRE(h);
   const double want = std::atan2(h->pose.y - 3.0, h->pose.x - 4.0);
   CHECK(std::abs(rtl::wrap_angle(robot.ptu().state().pose[0] - want)) < 0.05);
+}
+
+TEST_CASE("the base learns a correction of its estimates: a robot whose nominal speed is off converges") {
+  hal::VirtualLoop loop;
+  auto world = simtest::shipped_world("mary_lab.xml");
+  world.humans.clear();
+  auto params = simtest::params_for(sim::PlatformKind::Differential, {1.2, 3.0, 0.0});
+  params.base.nominal_speed = 0.25;  // the robot really makes about 0.42 m/s: estimates 60 % high
+  sim::SimRobot robot(world, params, loop);
+  auto& base = robot.base();
+  const std::vector<std::pair<double, double>> goals = {{6.5, 1.0}, {1.5, 4.8}, {6.8, 3.0}, {2.0, 2.2},
+                                                        {5.8, 4.6}, {1.2, 3.0}, {6.5, 1.0}, {1.5, 4.8}};
+  std::vector<double> err;
+  for (int round = 0; round < 2; ++round)
+    for (auto [x, y] : goals) {
+      const auto target = simtest::pose_target(x, y);
+      const hal::Estimate e = base.estimate(base.state(), target);
+      const auto out = simtest::drive(loop, base, target, 200);
+      REQUIRE(out.reported);
+      REQUIRE_FALSE(out.error);
+      err.push_back(std::abs(e.time - out.time) / out.time);
+    }
+  const auto c = base.estimate_correction();
+  MESSAGE("learned ratio " << std::exp(c.log_mean) << " (sd of log " << std::sqrt(c.log_var) << ") after " << c.count
+                           << " reservations; first error " << err.front() << ", last " << err.back());
+  CHECK(c.count == static_cast<long>(err.size()));
+  CHECK(std::exp(c.log_mean) < 0.8);  // learnt that the robot is faster than its nominal figure
+  CHECK(err.front() > 0.3);           // the first estimate was far off ...
+  double late = 0;
+  for (std::size_t i = err.size() - 6; i < err.size(); ++i) late += err[i];
+  CHECK(late / 6 < 0.12);  // ... the late ones are within about 10 %
+  // A correction set from the statistics store (another run) is used as given.
+  rtl::EstimateCorrection prior;
+  prior.log_mean = std::log(0.5);
+  base.set_estimate_correction(prior);
+  const hal::Estimate half = base.estimate({{1.2, 3.0, 0.0}, {}, 0}, simtest::pose_target(4.0, 3.0));
+  base.set_estimate_correction({});
+  const hal::Estimate full = base.estimate({{1.2, 3.0, 0.0}, {}, 0}, simtest::pose_target(4.0, 3.0));
+  CHECK(half.time == doctest::Approx(0.5 * full.time));
 }

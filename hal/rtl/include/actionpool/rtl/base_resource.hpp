@@ -6,6 +6,7 @@
 // roadmap nodes, so thousands of estimates cost about a millisecond (SPEC §9).
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "actionpool/hal/event_loop.hpp"
 #include "actionpool/hal/resource.hpp"
@@ -15,11 +16,24 @@
 
 namespace actionpool::rtl {
 
+// The estimate (issue 11): t_r = L / nominal_speed + start_stop_time + the turning on the spot
+// (the part of each turn beyond what is turned while moving, / turn_rate) + interior turns × the
+// time they cost while moving; v_r = var_per_metre L + (sd_per_metre L)^2 + var_per_rad × turn +
+// var_per_person per tracked person near the way. Both then go through a learned per-resource
+// correction: an exponentially weighted mean and variance of log(actual / model) over completed
+// reservations (EstimateCorrection), so a robot whose nominal figures are off converges.
 struct BaseParams {
-  double nominal_speed = 0.4;      // for estimates: average speed including accelerations [m/s]
-  double turn_rate = 0.8;          // for estimates [rad/s]
+  double nominal_speed = 0.4;      // for estimates: average speed on a straight leg [m/s]
+  double turn_rate = 0.8;          // for estimates: turning on the spot [rad/s]
   double var_per_metre = 0.4;      // estimate variance per metre of path [s^2/m]
   double var_per_rad = 0.3;        // estimate variance per radian of turning [s^2/rad]
+  double sd_per_metre = 0.08;      // estimate sd growing with the length [s/m]
+  double start_stop_time = 1.0;    // accelerating and stopping [s]
+  double turn_while_moving = 0.7;  // of each turn, this much is turned while moving (free) [rad]
+  double interior_turn_cost = 0.3; // seconds per radian of interior turns taken while moving
+  double var_per_person = 16.0;    // per person tracked within person_near of the way [s^2]
+  double person_near = 1.5;        // [m]
+  double correction_lambda = 0.15; // weight of a new observation in the learned correction
   double control_period = 0.1;     // [s]
   double replan_period = 1.0;      // check that the next waypoint is still visible [s]
   double default_sigma_xy = 0.15;  // tolerance when the target gives none [m]
@@ -32,6 +46,15 @@ struct BaseParams {
   double decel = 0.4;              // slow down before the goal [m/s^2]
   double timeout_factor = 4.0, timeout_min = 60.0;  // give up after max(min, factor × estimate)
   AvoidanceParams avoidance;
+};
+
+// The learned correction of the base's estimates: EWMA of log(actual / model) over completed
+// reservations and its variance. Persist it with the engine's statistics store (SPEC §1.7: per
+// resource, beside its reservation times) through estimate_correction() / set_estimate_correction().
+struct EstimateCorrection {
+  double log_mean = 0;     // estimates are scaled by exp(log_mean)
+  double log_var = 0.01;   // prior: 10 % spread of the ratio
+  long count = 0;          // observations folded in
 };
 
 class BaseResource final : public hal::Resource {
@@ -48,6 +71,11 @@ class BaseResource final : public hal::Resource {
                       std::span<hal::Estimate> out) const override;
 
   void set_locator(const hal::ObjectLocator* locator) { locator_ = locator; }
+  EstimateCorrection estimate_correction() const;
+  void set_estimate_correction(const EstimateCorrection& c);
+  // Fold one observed reservation (model estimate before correction, actual time) in; reservations
+  // this resource completes itself are folded in automatically.
+  void observe(double model_time, double actual_time);
   const Planner& planner() const { return *planner_; }
   const BaseParams& params() const { return params_; }
 
@@ -78,10 +106,16 @@ class BaseResource final : public hal::Resource {
   // coordinates: a flat open-addressing table, one probe per target in the common case.
   class GoalCache;
   mutable std::mutex cache_mu_;
+  mutable std::mutex stats_mu_;  // correction_, people_
+  EstimateCorrection correction_;
+  std::vector<Vec2> people_;     // where the last drive's avoidance saw people (map frame)
+  double people_stamp_ = -1e9;
   std::unique_ptr<GoalCache> goal_cache_;
 
   std::optional<Vec2> resolve(const hal::Target& t, double* theta, bool* has_theta) const;
   hal::Estimate to_estimate(const PathCost& c, bool holonomic, double theta0, bool has_theta, double theta) const;
+  // The model estimate → corrected; people near the straight way start → goal add variance.
+  void correct(hal::Estimate& e, Vec2 start, Vec2 goal, const EstimateCorrection& c, const std::vector<Vec2>& people) const;
   void tick(const std::shared_ptr<Run>& run);
   void finish(const std::shared_ptr<Run>& run, proto::Status status);
   friend class BaseReservation;
