@@ -15,6 +15,8 @@ struct BaseResource::Run {
   double theta = 0;
   double sx = 0.15, sy = 0.15, stheta = 0.1;
   bool object = false;
+  bool approach = false;        // an object target reached at its approach pose
+  Vec2 object_at;               // where the object was when last planned for
   Path path;
   std::size_t waypoint = 1;
   double started = 0, last_replan = 0, deadline = 0;
@@ -159,13 +161,44 @@ hal::ResourceState BaseResource::state() const {
   return {{e.pose.x, e.pose.y, e.pose.theta}, {e.covariance[0], e.covariance[4], e.covariance[8]}, e.stamp};
 }
 
-std::optional<Vec2> BaseResource::resolve(const hal::Target& t, double* theta, bool* has_theta) const {
+std::optional<Vec2> BaseResource::resolve(const hal::Target& t, double* theta, bool* has_theta, bool* approach) const {
   *has_theta = false;
+  if (approach) *approach = false;
   if (t.object_id && !t.is_self()) {
     if (!locator_) return std::nullopt;
     auto p = locator_->locate(*t.object_id);
     if (!p) return std::nullopt;
-    return Vec2{p->x, p->y};
+    const Vec2 c{p->x, p->y};
+    // A place, a person: go there (within object_reach). The centre of a piece of furniture can be
+    // far enough from its outline to look free, but no node is seen from inside it.
+    if (planner_->point_free(c) && !planner_->visible_nodes(c).empty()) return c;
+    // Inside furniture (a drink on the counter, the stove): an approach pose in front of the object,
+    // facing it: along its facing direction (yaw) first, then turning away from it in 30° steps.
+    // The pose must lie beyond the outline the centre is inside of (the furniture's footprint),
+    // and not beyond a second one (a wall behind it).
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k <= 12; ++k) {
+        const double a = p->yaw + (k % 2 ? 1 : -1) * ((k + 1) / 2) * (M_PI / 6);
+        const Vec2 d{std::cos(a), std::sin(a)};
+        Vec2 exit = c;
+        bool crossed = pass == 1;
+        for (double s = 0.05; s <= 2.0 + 1e-9; s += 0.05) {
+          const Vec2 q = c + d * s;
+          if (!crossed) {
+            if (planner_->map().free_line(c, q, 1e-6)) continue;
+            crossed = true;
+            exit = q;
+            continue;
+          }
+          if (!planner_->map().free_line(exit, q, 1e-6)) break;  // a second outline: behind a wall
+          if (!planner_->point_free(q)) continue;
+          *theta = wrap_angle(a + M_PI);
+          *has_theta = true;
+          if (approach) *approach = true;
+          return q;
+        }
+      }
+    return std::nullopt;
   }
   if (t.location.size() < 2) return std::nullopt;
   if (t.location.size() >= 3) {
@@ -262,7 +295,7 @@ void BaseResource::estimate_batch(const hal::ResourceState& from, std::span<cons
     }
     double theta = 0;
     bool has_theta = false;
-    const auto goal = resolve(t, &theta, &has_theta);
+    const auto goal = resolve(t, &theta, &has_theta, nullptr);
     if (!goal) {
       out[i] = {0, 0, false};
       continue;
@@ -312,7 +345,7 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
     run->timer = loop_.post([this, run] { finish(run, proto::Status{}); });
     return std::make_unique<BaseReservation>(*this, run);
   }
-  const auto goal = resolve(target, &run->theta, &run->has_theta);
+  const auto goal = resolve(target, &run->theta, &run->has_theta, &run->approach);
   if (!goal) {
     std::ostringstream m;
     if (run->object) m << "base: object " << *target.object_id << " is not in the world model";
@@ -321,10 +354,14 @@ std::unique_ptr<hal::Reservation> BaseResource::reserve(const hal::Target& targe
     return std::make_unique<BaseReservation>(*this, run);
   }
   run->goal = *goal;
-  const double def = run->object ? params_.object_reach : params_.default_sigma_xy;
+  // An object that is a free point (a place, a person) is reached within object_reach of it; one
+  // inside furniture at its approach pose within the target's sigma (issue 11).
+  const double def = run->object && !run->approach ? params_.object_reach : params_.default_sigma_xy;
   run->sx = target.sigma.size() > 0 ? target.sigma[0] : def;
   run->sy = target.sigma.size() > 1 ? target.sigma[1] : run->sx;
-  run->stheta = target.sigma.size() > 2 ? target.sigma[2] : 0.1;
+  run->stheta = target.sigma.size() > 2 ? target.sigma[2] : (run->approach ? 0.3 : 0.1);
+  if (run->object && locator_)
+    if (auto o = locator_->locate(*target.object_id)) run->object_at = {o->x, o->y};
   const hal::PoseEstimate pe = driver_.pose();
   auto path = planner_->plan({pe.pose.x, pe.pose.y}, run->goal);
   if (!path) {
@@ -374,10 +411,13 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
     auto o = locator_ ? locator_->locate(*run->target.object_id) : std::nullopt;
     if (!o) return finish(run, proto::Error{"base: object " + std::to_string(*run->target.object_id) +
                                                 " disappeared from the world model", proto::Severity::Fatal, "base"});
-    const Vec2 g{o->x, o->y};
-    if (distance(g, run->goal) > 0.3) {
-      run->goal = g;
-      if (auto np = planner_->plan(p, g)) run->path = std::move(*np), run->waypoint = 1;
+    const Vec2 at{o->x, o->y};
+    if (distance(at, run->object_at) > 0.3) {
+      run->object_at = at;
+      if (auto g = resolve(run->target, &run->theta, &run->has_theta, &run->approach)) {
+        run->goal = *g;
+        if (auto np = planner_->plan(p, *g)) run->path = std::move(*np), run->waypoint = 1;
+      }
     }
   }
   if (now > run->deadline) {
@@ -398,7 +438,8 @@ void BaseResource::tick(const std::shared_ptr<Run>& run) {
 
   // Reached? Object targets: within reach of the object; poses: within sigma per axis.
   const Vec2 d = run->goal - p;
-  const bool at_xy = run->object ? d.norm() <= run->sx : (std::abs(d.x) <= run->sx && std::abs(d.y) <= run->sy);
+  const bool at_xy = run->object && !run->approach ? d.norm() <= run->sx
+                                                  : (std::abs(d.x) <= run->sx && std::abs(d.y) <= run->sy);
   if (at_xy) {
     const double err = run->has_theta ? wrap_angle(run->theta - th) : 0.0;
     if (std::abs(err) <= run->stheta) return finish(run, proto::Status{});

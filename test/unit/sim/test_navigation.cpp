@@ -148,3 +148,32 @@ TEST_CASE("unreachable and malformed targets fail with a message") {
   REQUIRE(out.error);
   CHECK(out.error->message == "base: object 99999 is not in the world model");
 }
+
+TEST_CASE("every object of the office is reached as a target, at an approach pose in front of it") {
+  hal::VirtualLoop loop;
+  auto world = simtest::shipped_world("office.xml");
+  world.humans.clear();
+  const auto objects = world.objects;
+  sim::SimRobot robot(world, simtest::params_for(sim::PlatformKind::Differential, {1.5, 6.0, 0.0}), loop);
+  auto& base = robot.base();
+  int reached = 0;
+  for (const auto& o : objects) {
+    CAPTURE(o.name);
+    hal::Target t;
+    t.object_id = o.id;
+    const hal::Estimate e = base.estimate(base.state(), t);
+    CHECK(e.reachable);
+    const auto out = drive(loop, base, t, 300);
+    REQUIRE(out.reported);
+    CHECK_MESSAGE(!out.error, (out.error ? out.error->message : ""));
+    if (out.error) continue;
+    ++reached;
+    // In front of the object (within 1.2 m of its centre, on its facing side or beside it), facing it.
+    const auto p = robot.simulator().true_pose();
+    const double dx = o.x - p.x, dy = o.y - p.y;
+    CHECK(std::hypot(dx, dy) < 0.35 + 0.5 * std::max(o.width, o.depth) + 0.8);
+    CHECK(std::abs(rtl::wrap_angle(std::atan2(dy, dx) - p.theta)) < 0.6);
+  }
+  CHECK(reached == static_cast<int>(objects.size()));
+  CHECK(robot.simulator().collisions() == 0);
+}

@@ -112,7 +112,9 @@ class BaseResource final : public hal::Resource {
   double people_stamp_ = -1e9;
   std::unique_ptr<GoalCache> goal_cache_;
 
-  std::optional<Vec2> resolve(const hal::Target& t, double* theta, bool* has_theta) const;
+  // The goal of a target: its location, or an object's position, or (an object inside furniture)
+  // its approach pose, facing it (*approach).
+  std::optional<Vec2> resolve(const hal::Target& t, double* theta, bool* has_theta, bool* approach) const;
   hal::Estimate to_estimate(const PathCost& c, bool holonomic, double theta0, bool has_theta, double theta) const;
   // The model estimate → corrected; people near the straight way start → goal add variance.
   void correct(hal::Estimate& e, Vec2 start, Vec2 goal, const EstimateCorrection& c, const std::vector<Vec2>& people) const;
