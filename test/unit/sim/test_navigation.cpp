@@ -19,8 +19,9 @@ TEST_CASE("MARY reaches the goal while the visitor crosses its path, without a c
   const auto out = drive(loop, *robot.resource("base"), pose_target(6.8, 3.0), 120);
   REQUIRE(out.reported);
   CHECK_MESSAGE(!out.error, (out.error ? out.error->message : ""));
-  CHECK(avoided);                         // the human really was in the way ...
-  CHECK(sim.min_human_clearance() < 0.5);  // ... and close
+  CHECK(avoided);                          // the human really was in the way ...
+  CHECK(sim.min_human_clearance() > 0.3);  // ... and kept at 0.3 m or more (issue 11)
+  CHECK(sim.min_human_clearance() < 1.5);  // ... though close
   CHECK(sim.collisions() == 0);
   CHECK(sim.min_clearance() > 0.0);
   MESSAGE("MARY: reached in " << out.time << " s, min clearance to anything " << sim.min_clearance()
@@ -146,4 +147,33 @@ TEST_CASE("unreachable and malformed targets fail with a message") {
   out = drive(loop, robot.base(), unknown, 10);
   REQUIRE(out.error);
   CHECK(out.error->message == "base: object 99999 is not in the world model");
+}
+
+TEST_CASE("every object of the office is reached as a target, at an approach pose in front of it") {
+  hal::VirtualLoop loop;
+  auto world = simtest::shipped_world("office.xml");
+  world.humans.clear();
+  const auto objects = world.objects;
+  sim::SimRobot robot(world, simtest::params_for(sim::PlatformKind::Differential, {1.5, 6.0, 0.0}), loop);
+  auto& base = robot.base();
+  int reached = 0;
+  for (const auto& o : objects) {
+    CAPTURE(o.name);
+    hal::Target t;
+    t.object_id = o.id;
+    const hal::Estimate e = base.estimate(base.state(), t);
+    CHECK(e.reachable);
+    const auto out = drive(loop, base, t, 300);
+    REQUIRE(out.reported);
+    CHECK_MESSAGE(!out.error, (out.error ? out.error->message : ""));
+    if (out.error) continue;
+    ++reached;
+    // In front of the object (within 1.2 m of its centre, on its facing side or beside it), facing it.
+    const auto p = robot.simulator().true_pose();
+    const double dx = o.x - p.x, dy = o.y - p.y;
+    CHECK(std::hypot(dx, dy) < 0.35 + 0.5 * std::max(o.width, o.depth) + 0.8);
+    CHECK(std::abs(rtl::wrap_angle(std::atan2(dy, dx) - p.theta)) < 0.6);
+  }
+  CHECK(reached == static_cast<int>(objects.size()));
+  CHECK(robot.simulator().collisions() == 0);
 }
