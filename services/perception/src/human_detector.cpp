@@ -12,7 +12,7 @@ void HumanDetectorCore::process(const hal::LaserScan& scan) {
   const double heading = sensor_heading(scan);
   legs_ = detect_legs(segment_scan(scan, p_.segmentation), sensor, p_.legs);
   // A human at p could have been seen if p is in range and in the field of view and the ray
-  // towards p did not stop well before it.
+  // towards p did not stop well before it, nor at it.
   auto visible = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d d = p - sensor;
     const double range = d.norm();
@@ -23,7 +23,11 @@ void HumanDetectorCore::process(const hal::LaserScan& scan) {
     const auto i = static_cast<long>(std::lround(a / scan.angle_increment));
     if (i < 0 || i >= static_cast<long>(scan.ranges.size())) return false;
     const double r = scan.ranges[static_cast<std::size_t>(i)];
-    return !(std::isfinite(r) && r < scan.range_max && r < range - p_.occlusion_margin);
+    if (!std::isfinite(r) || r >= scan.range_max) return true;
+    // Something is where the human is, not seen as legs (two legs in one line of sight merge
+    // into one wide cluster): no evidence that the human left.
+    if (std::abs(r - range) < p_.occlusion_margin) return false;
+    return r >= range - p_.occlusion_margin;
   };
   tracker_.update(scan.stamp, legs_, visible, known_static_);
 }
@@ -57,7 +61,9 @@ ObjectObservation LaserHumanDetector::observation(const HumanTrack& tr, double s
   o.vy = tr.filter.velocity().y();
   o.has_velocity = true;
   if (o.vx != 0 || o.vy != 0) o.yaw = std::atan2(o.vy, o.vx);  // facing where it walks
-  o.evidence = (tr.updated_now && !ended) ? Evidence::Detected : Evidence::Missed;
+  o.evidence = (tr.updated_now && !ended) ? Evidence::Detected
+               : (!tr.in_view && !ended) ? Evidence::OutOfView
+                                         : Evidence::Missed;
   o.existence = tr.existence;
   o.track_ended = ended;
   o.filtered = true;

@@ -174,6 +174,9 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& all_cands, 
       const auto& me = meas[m];
       const double d2 = tr.filter.mahalanobis2(me.z, me.R);
       if (d2 > p_.gate_chi2) continue;
+      // A track whose position has become uncertain (it coasted out of view) is taken up again
+      // only by two legs: one stray leg-like return would capture it far from the human.
+      if (!me.pair && tr.filter.covariance().topLeftCorner<2, 2>().trace() > p_.max_single_leg_var) continue;
       double cost = d2 + (me.pair ? 0.0 : p_.single_penalty);
       if (me.pair) {
         const int ia = legs_[static_cast<std::size_t>(me.legs[0])].id, ib = legs_[static_cast<std::size_t>(me.legs[1])].id;
@@ -212,7 +215,11 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& all_cands, 
       update_existence(tr, p_.p_detect, p_.p_clutter_static);
   }
   for (auto& tr : tracks_) {
-    if (tr.updated_now || !visible || !visible(tr.filter.position())) continue;
+    tr.in_view = tr.updated_now || !visible || visible(tr.filter.position());
+    // Unseen longer than max_coast out of view: assume the human stopped; the uncertainty keeps
+    // growing with the prediction, the estimate no longer runs off.
+    if (!tr.in_view && t - tr.last_seen > p_.max_coast) tr.filter.limit_speed(0.0);
+    if (tr.updated_now || !tr.in_view) continue;
     ++tr.misses;
     update_existence(tr, 1 - p_.p_detect, p_.p_clutter_miss);
   }
@@ -264,7 +271,7 @@ void HumanTracker::update(double t, const std::vector<LegCandidate>& all_cands, 
   for (std::size_t k = 0; k < tracks_.size(); ++k) {
     auto& tr = tracks_[k];
     if (tr.existence >= p_.p_confirm) tr.confirmed = true;
-    if (tr.existence < p_.p_delete || t - tr.last_seen > p_.max_coast) drop[k] = 1;
+    if (tr.existence < p_.p_delete || t - tr.last_seen > (tr.in_view ? p_.max_coast : p_.max_coast_unseen)) drop[k] = 1;
   }
   std::vector<HumanTrack> kept;
   kept.reserve(tracks_.size());

@@ -106,6 +106,7 @@ ObserveResult WorldModelSink::observe(const ObjectObservation& obs) {
     replace_.emplace_back(object, obs);
     return object;
   }
+  if (obs.evidence == Evidence::OutOfView) return object;  // unfiltered: nothing was measured
 
   wm::Observation w = measurement(object, obs);
   if (auto valid = wm::validate(w); !valid.ok()) return proto::with_source(valid.error(), "world-model sink");
@@ -133,11 +134,15 @@ proto::Status WorldModelSink::flush() {
   std::vector<wm::Observation> fallback;
   for (const auto& [id, obs] : todo) {
     const bool seen = obs.evidence == Evidence::Detected && !obs.track_ended;
+    const bool coasting = obs.evidence == Evidence::OutOfView && !obs.track_ended;
     auto r = model_.update(id, [&](wm::Object& o) {
       o.existence = std::clamp(obs.track_ended ? std::min(obs.existence, 0.05) : obs.existence, 0.001, 0.999);
-      if (!seen) return;
+      if (!seen && !coasting) return;
       if (o.node != wm::kWorldId) return;  // see below: fused in its parent's frame instead
+      const double last_seen = o.time;
       set_world_estimate(o, obs);
+      // Out of view: the estimate and its grown uncertainty, but the time stays the last sighting.
+      if (coasting) o.time = last_seen;
     });
     if (!r.ok()) {
       if (!first) first = proto::with_source(r.error(), "world-model sink");

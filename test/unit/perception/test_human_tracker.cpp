@@ -121,7 +121,7 @@ TEST_CASE("two humans are never closer than the minimum distance: one track for 
   }
 }
 
-TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast out of view") {
+TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast_unseen out of view") {
   for (bool in_view : {true, false}) {
     CAPTURE(in_view);
     HumanTracker tr;
@@ -132,7 +132,7 @@ TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast 
     const VisibilityFn vis = [in_view](const Eigen::Vector2d&) { return in_view; };
     bool ended = false;
     double ended_at = 0;
-    for (int k = 0; k < 30 && !ended; ++k, t += 0.1) {
+    for (int k = 0; k < 120 && !ended; ++k, t += 0.1) {
       tr.update(t, {}, vis);
       for (const auto& e : tr.ended()) ended = ended || e.id == id;
       ended_at = t;
@@ -142,8 +142,36 @@ TEST_CASE("a human who leaves is deleted: by misses in view, or after max_coast 
     const double gone_for = ended_at - 2.9;
     MESSAGE("deleted after " << gone_for << " s " << std::string(in_view ? "in view (misses)" : "out of view (coasting)"));
     if (in_view) CHECK(gone_for < 1.0);
-    else CHECK(gone_for == doctest::Approx(tr.params().max_coast).epsilon(0.1));
+    else CHECK(gone_for == doctest::Approx(tr.params().max_coast_unseen).epsilon(0.05));
   }
+}
+
+TEST_CASE("a track that leaves the field of view says so, and its uncertainty grows while unseen") {
+  // Issue 14, point 11: the human walks into the blind zone behind the robot.
+  HumanTracker tr;
+  double x = 1.0, t = 0;
+  for (int k = 0; k < 30; ++k, t += 0.1) tr.update(t, walker(x += 0.1, 1.0, 1.0), always);
+  REQUIRE(confirmed(tr) == 1);
+  CHECK(tr.tracks()[0].in_view);
+  const double var0 = tr.tracks()[0].filter.covariance()(0, 0);
+  const VisibilityFn blind = [](const Eigen::Vector2d&) { return false; };
+  double last_var = var0;
+  for (int k = 0; k < 50; ++k, t += 0.1) {  // 5 s unseen: longer than max_coast, kept
+    tr.update(t, {}, blind);
+    REQUIRE(tr.tracks().size() == 1);
+    CHECK_FALSE(tr.tracks()[0].in_view);
+    CHECK(tr.tracks()[0].filter.covariance()(0, 0) > last_var);
+    last_var = tr.tracks()[0].filter.covariance()(0, 0);
+  }
+  CHECK(tr.tracks()[0].confirmed);
+  CHECK(last_var > 10 * var0);
+  // Back in view at the predicted place: the same track, in view again.
+  const int id = tr.tracks()[0].id;
+  x = tr.tracks()[0].filter.position().x();
+  tr.update(t, walker(x, 1.0, 1.0), always);
+  REQUIRE(tr.tracks().size() == 1);
+  CHECK(tr.tracks()[0].id == id);
+  CHECK(tr.tracks()[0].in_view);
 }
 
 TEST_CASE("two people walking side by side 0.5 m apart are two tracks") {

@@ -185,3 +185,34 @@ TEST_CASE("refused observations are errors naming the object; the rest is applie
   CHECK(r.error().message == "a miss for track 'laser_humans/77', which the world model has no object for");
   CHECK(sink.pending() == 0);
 }
+
+TEST_CASE("a human out of view keeps its last sighting as time while its estimate coasts") {
+  // Issue 14, point 11: the tracker's coasting estimate, uncertainty grown, no existence evidence.
+  Fixture f;
+  WorldModelSink sink(f.model);
+  ObjectObservation o;
+  o.track_key = "laser_humans/77";
+  o.cls = "human";
+  o.stamp = 100;
+  o.x = 2;
+  o.y = 1;
+  o.set_cov(0, 0, 0.01);
+  o.set_cov(1, 1, 0.01);
+  o.existence = 0.9;
+  o.filtered = true;
+  REQUIRE(sink.observe(o).ok());
+  REQUIRE(sink.flush().ok());
+  o.stamp = 102;
+  o.x = 3;
+  o.set_cov(0, 0, 0.6);
+  o.set_cov(1, 1, 0.6);
+  o.evidence = Evidence::OutOfView;
+  REQUIRE(sink.observe(o).ok());
+  REQUIRE(sink.flush().ok());
+  auto h = f.model.by_name("laser_humans/77").value();
+  REQUIRE(h.size() == 1);
+  CHECK(h[0].time == doctest::Approx(100));    // last seen
+  CHECK(h[0].place.x == doctest::Approx(3));   // where it is believed to be now
+  CHECK(h[0].place_var.x == doctest::Approx(0.6));
+  CHECK(h[0].existence == doctest::Approx(0.9));
+}

@@ -3,6 +3,13 @@
 // segmented, leg-like clusters are picked by the leg heuristics, the HumanTracker pairs them into
 // humans, and every confirmed human is written to the sink as a "human" observation keyed
 // "laser_humans/<track id>", with position covariance, velocity and existence probability.
+// A confirmed human the scanner cannot see (behind the robot, occluded) is written as
+// Evidence::OutOfView with its coasting estimate for up to max_coast_unseen: the world model
+// keeps its last sighting as the object's time and its covariance grows. Blind zone: the scanner
+// sees only its field of view (the shipped URG-04LX: 240°, so the 120° behind the robot, and
+// nothing beyond range_max); a human who walks up from behind is never reported until the robot
+// turns, and each robot's blind zone follows from its laser's angle_min/angle_max in the robot
+// config.
 #include <string>
 
 #include "actionpool/hal/sensors.hpp"

@@ -57,7 +57,13 @@ struct HumanTrackerParams {
   double p_clutter_moving = 0.2;    // P(detected and moving | clutter): spurious motion
   double p_clutter_miss = 0.3;      // P(missed | clutter track)
   double p_overspeed_human = 0.05;  // P(a human moves faster than max_speed)
-  double max_coast = 1.5;           // [s]
+  double max_coast = 1.5;           // [s] unseen while the scanner could have seen it
+  // [s] unseen because the scanner could not see it (behind the robot, occluded): the track is
+  // kept, out of view, its uncertainty growing with the prediction, so an Event Listener still
+  // knows someone is there and how well (issue 14, point 11).
+  double max_coast_unseen = 8.0;
+  double max_single_leg_var = 0.15;  // [m²] trace of the position covariance beyond which one leg
+                                     // alone does not update a track
 };
 
 struct LegTrack {
@@ -82,6 +88,7 @@ struct HumanTrack {
   double legs_moved = 0; // max displacement of any leg it was associated with
   int hits = 0, misses = 0;
   bool updated_now = false;
+  bool in_view = true;  // false: the scanner could not see it this scan (its estimate coasts)
   std::array<int, 2> legs{-1, -1};  // leg-track ids last associated (-1: none)
 };
 

@@ -18,7 +18,10 @@ using proto::Id;
 
 // Whether this observation is evidence for the object (seen now) or against it (expected in view
 // and not seen). The agent's posterior existence probability travels with it (thesis Table A.2).
-enum class Evidence { Detected, Missed };
+// OutOfView: the agent could not see the object (out of its field of view, occluded); a
+// filtered observation carries its coasting estimate, whose uncertainty grows, and no evidence
+// about existence.
+enum class Evidence { Detected, Missed, OutOfView };
 
 // One observation of one object, in the world frame, at `stamp` (robot time).
 // Identity: `object_id` when the agent knows the world-model object (robot = 1, a searched object,
