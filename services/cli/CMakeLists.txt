@@ -15,9 +15,10 @@ actionpool_library(cli
 file(GLOB _cli_cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(actionpool main.cpp ${_cli_cmds})
 target_link_libraries(actionpool PRIVATE actionpool::cli actionpool::warnings)
-set_target_properties(actionpool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+set_target_properties(actionpool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(demo)
+add_subdirectory(client)
 
 file(GLOB _cli_hooks CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cmake)
 foreach(_hook ${_cli_hooks})

@@ -4,5 +4,5 @@
 file(GLOB _launcher_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 actionpool_library(launcher
   SOURCES ${_launcher_src}
-  PUBLIC_DEPS actionpool::proto
+  PUBLIC_DEPS actionpool::proto actionpool::runtime nlohmann_json::nlohmann_json
   PRIVATE_DEPS pugixml::pugixml)

@@ -4,14 +4,17 @@
 // stdout once bound, heartbeats, a clean stop on SIGINT/SIGTERM — and serves the runtime test
 // peer's key-value requests. Its node is named after the executable it is started as
 // (actionpool-hal -> hal, actionpool-pool --resource base -> pool.base) or by --node.
+// Pool nodes and the listener answer the command-line client's requests (fake_pool.hpp).
 // --exit-after S: exits with status 3 after S wall seconds (a crashing service).
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "actionpool/launcher/resolve.hpp"
 #include "actionpool/runtime/node.hpp"
+#include "fake_pool.hpp"
 #include "kv_service.hpp"
 
 int main(int argc, char** argv) {
@@ -61,6 +64,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   test::KvService service(*node.value());
+  // A pool node or the listener also answers what the command-line client asks them.
+  std::unique_ptr<test::FakePool> pool;
+  if (node_name.rfind("pool.", 0) == 0) pool = std::make_unique<test::FakePool>(*node.value(), node_name.substr(5));
+  if (node_name == "listener") test::fake_listener(*node.value());
   loop.stop_on_signals([&](int sig) { node.value()->log().info("signal", {{"signal", sig}}); });
   if (exit_after > 0) loop.call_at(loop.now() + exit_after * clock.value().time_scale(), [] { std::_Exit(3); });
   std::printf("ready %s %s %s\n", node_name.c_str(), node.value()->request_endpoint().c_str(),
