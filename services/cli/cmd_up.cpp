@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 constexpr std::string_view kUpUsage =
     "usage: actionpool up [--robot FILE] [--time-scale X] [--tcp] [--run-dir DIR] [--bin DIR]\n"
-    "                     [--no-db] [--only NODE]... [--ready-timeout S]\n"
+    "                     [--no-db] [--only NODE]... [--task NAME[@POOL]]... [--ready-timeout S]\n"
     "\n"
     "Starts every service of the robot as a child process — hal, worldmodel, perception, one\n"
     "pool per Resource, listener — with their endpoints resolved into the run dir, prints one\n"
@@ -34,6 +34,7 @@ constexpr std::string_view kUpUsage =
     "  --no-db            start no PostgreSQL (default: db/cluster.sh's private cluster, unless\n"
     "                     DATABASE_URL is set)\n"
     "  --only NODE        start only this node (repeatable), e.g. --only hal --only pool.base\n"
+    "  --task NAME[@POOL] once everything is up, start this Task of the library (default pool base)\n"
     "  --ready-timeout S  seconds a service may take to become ready (default 30)\n";
 
 constexpr std::string_view kDownUsage =
@@ -77,7 +78,7 @@ int up(std::span<const std::string> args, std::ostream& out, std::ostream& err) 
       o.transport = launcher::Transport::tcp;
     } else if (a == "--no-db") {
       o.database = false;
-    } else if (a == "--robot" || a == "--run-dir" || a == "--bin" || a == "--only") {
+    } else if (a == "--robot" || a == "--run-dir" || a == "--bin" || a == "--only" || a == "--task") {
       auto v = value();
       if (!v) {
         err << "actionpool up: " << a << " needs a value\n\n" << kUpUsage;
@@ -86,6 +87,7 @@ int up(std::span<const std::string> args, std::ostream& out, std::ostream& err) 
       if (a == "--robot") o.robot_file = *v;
       else if (a == "--run-dir") o.run_dir = *v;
       else if (a == "--bin") o.bin_dir = *v;
+      else if (a == "--task") o.tasks.push_back(*v);
       else o.only.push_back(*v);
     } else if (a == "--time-scale" || a == "--ready-timeout") {
       double x = 0;
@@ -100,6 +102,21 @@ int up(std::span<const std::string> args, std::ostream& out, std::ostream& err) 
       return cli::kExitUsage;
     }
   }
+  // What to try next, with the command as this shell can type it.
+  std::string self = (self_dir() / "actionpool").string();
+  std::error_code ec;
+  const auto rel = fs::relative(self, fs::current_path(), ec);
+  if (!ec && !rel.empty() && rel.string().rfind("..", 0) != 0) self = rel.string();
+  o.hints = {"try, in another terminal:"};
+  if (o.run_dir != launcher::default_run_dir()) o.hints.push_back("  export ACTIONPOOL_RUN_DIR=" + o.run_dir.string());
+  o.hints.insert(o.hints.end(), {
+             "  " + self + " pools                    the pools, their policy and running Action",
+             "  " + self + " tasks list               every Task; tasks show ID for its Actions",
+             "  " + self + " tasks start fetchDrink   start another Task (tasks remove ID removes it)",
+             "  " + self + " listeners                the Event Listeners the running Actions started",
+             "  " + self + " world list               the world model's objects",
+             "  " + self + " events                   a live tail of everything that happens",
+             "Ctrl-C stops the robot."});
   return launcher::run_up(o, out, err);
 }
 

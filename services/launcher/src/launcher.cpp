@@ -15,6 +15,8 @@
 #include <memory>
 #include <thread>
 
+#include "actionpool/proto/wire/pool.hpp"
+#include "actionpool/runtime/client.hpp"
 #include "actionpool/runtime/liveness.hpp"
 #include "actionpool/runtime/log.hpp"
 
@@ -102,6 +104,7 @@ struct Launcher::Impl {
   ResolvedRobot robot;
   StackState state;
   std::unique_ptr<runtime::Liveness> liveness;
+  std::vector<std::unique_ptr<runtime::Client>> task_clients;
   std::vector<std::unique_ptr<Child>> children;
   hal::EventLoop::TimerId reap_timer = 0;
   bool started = false;
@@ -184,7 +187,9 @@ struct Launcher::Impl {
     // Every child reads the same robot clock.
     for (const auto& [k, v] : loop.clock().environment()) ::setenv(k.c_str(), v.c_str(), 1);
 
-    line("robot       " + state.robot + " (" + state.robot_file + "), time scale " + std::to_string(state.time_scale));
+    char scale[32];
+    std::snprintf(scale, sizeof scale, "%g", state.time_scale);
+    line("robot       " + state.robot + " (" + state.robot_file + "), time scale " + scale);
     line("run dir     " + state.run_dir + " (state.json, robot.xml, <service>.log)");
     if (auto db = start_database(); !db.ok()) return db;
 
@@ -352,6 +357,45 @@ struct Launcher::Impl {
       line("all " + std::to_string(children.size()) + " services up in " +
            fmt_seconds(runtime::Clock::wall_now() - start_wall) + "; Ctrl-C stops them");
       log.info("stack.up", {{"services", children.size()}});
+      start_tasks();
+    }
+  }
+
+  // The --task Tasks, each sent once to its pool; then the hints.
+  void start_tasks() {
+    auto pending = std::make_shared<std::size_t>(opt.tasks.size());
+    auto finish = [this, pending] {
+      if (*pending > 0 && --*pending > 0) return;
+      for (const auto& h : opt.hints) line(h);
+    };
+    if (opt.tasks.empty()) return finish();
+    for (const auto& spec : opt.tasks) {
+      const auto at = spec.find('@');
+      const std::string name = spec.substr(0, at), pool = at == std::string::npos ? "base" : spec.substr(at + 1);
+      auto ep = robot.nodes.find(pool_node(pool));
+      if (ep == robot.nodes.end()) {
+        line("task        " + name + ": the robot has no pool '" + pool + "'");
+        finish();
+        continue;
+      }
+      runtime::ClientOptions co;
+      co.name = "launcher";
+      co.endpoint = ep->second.requests;
+      co.timeout = 5;
+      co.retries = 2;
+      auto& client = task_clients.emplace_back(std::make_unique<runtime::Client>(loop, co));
+      proto::wire::pool::AddTask req;
+      req.name = name;
+      client->call(req, [this, name, pool, finish](proto::Result<proto::wire::TaskRef> r) {
+        if (r.ok()) {
+          line("task        started Task " + std::to_string(r.value().task) + " (" + name + ") in pool " + pool);
+          log.info("task.started", {{"task", r.value().task}, {"name", name}, {"pool", pool}});
+        } else {
+          line("task        " + name + " in pool " + pool + " refused: " + r.error().message);
+          log.error("task.refused", {{"name", name}, {"pool", pool}, {"error", r.error().message}});
+        }
+        finish();
+      });
     }
   }
 
@@ -447,6 +491,7 @@ struct Launcher::Impl {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     for (auto& c : children) close_output(*c);
+    task_clients.clear();
     liveness.reset();
     if (db_started) {
       const std::string script = quote((opt.source_dir / "db" / "cluster.sh").string());

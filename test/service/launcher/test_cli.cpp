@@ -148,3 +148,21 @@ TEST_CASE("cli: nothing answering is one actionable line naming the endpoint, ex
   CHECK(world.err.find("no world model answered at " + nowhere + " within 0.3 s") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("up --task: the Task is started once every service is up, then what to try is printed") {
+  test::Up up;
+  up.launcher = up.start_launcher({"--task", "patrol", "--task", "nope@ptu", "--task", "patrol@arm"});
+  REQUIRE(up.expect("all 6 services up"));
+  REQUIRE(up.expect("try, in another terminal:"));
+  auto has = [&](const std::string& text) {
+    return std::any_of(up.lines.begin(), up.lines.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
+  };
+  CHECK(has("task        started Task 1 (patrol) in pool base"));
+  CHECK(has("task        nope in pool ptu refused: no Task file 'nope'"));
+  CHECK(has("task        patrol: the robot has no pool 'arm'"));
+  REQUIRE(up.expect("Ctrl-C stops the robot."));
+  CHECK(has("actionpool tasks list"));
+  auto r = run_command(ACTIONPOOL_CLI_BINARY, {"tasks", "list", "--json"}, {{"ACTIONPOOL_RUN_DIR", up.run.string()}});
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out)["tasks"].size() == 1);
+}

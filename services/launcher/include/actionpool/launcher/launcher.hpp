@@ -48,6 +48,9 @@ struct LaunchOptions {
   double backoff_initial = 0.25;            // wall s before the first restart, doubled per crash ...
   double backoff_max = 8;                   // ... up to this
   double stable_after = 30;                 // a child up this long has its backoff reset
+  // Tasks started once every service is up: "NAME" (pool base) or "NAME@POOL".
+  std::vector<std::string> tasks;
+  std::vector<std::string> hints;           // lines printed after that (what to try)
 };
 
 class Launcher {
