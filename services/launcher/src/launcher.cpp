@@ -195,8 +195,11 @@ struct Launcher::Impl {
 
     std::vector<std::string> missing;
     auto specs = services_of(robot.config, opt.bin_dir, &missing);
-    if (!opt.only.empty())
-      std::erase_if(specs, [&](const ServiceSpec& s) { return std::find(opt.only.begin(), opt.only.end(), s.node) == opt.only.end(); });
+    if (!opt.only.empty()) {
+      auto unwanted = [&](const std::string& node) { return std::find(opt.only.begin(), opt.only.end(), node) == opt.only.end(); };
+      std::erase_if(specs, [&](const ServiceSpec& s) { return unwanted(s.node); });
+      std::erase_if(missing, [&](const std::string& m) { return unwanted(m.substr(0, m.find(' '))); });
+    }
     for (const auto& m : missing) {
       line("skipped     " + m);
       log.warn("service.missing", {{"what", m}});
