@@ -125,7 +125,7 @@ class Stack {
       args.push_back(node.substr(5));
     }
     auto env = clock_.environment();
-    env.emplace_back("ACTIONPOOL_LOG_LEVEL", "warn");
+    env.emplace_back("ACTIONPOOL_LOG_LEVEL", std::getenv("ACTIONPOOL_TEST_LOG_LEVEL") ? std::getenv("ACTIONPOOL_TEST_LOG_LEVEL") : "warn");
     auto p = std::make_unique<ChildProcess>(exe, args, env);
     auto line = p->read_line(30);
     REQUIRE_MESSAGE(line.has_value(), node << " printed no ready line");
