@@ -342,7 +342,7 @@ proto::Result<std::unique_ptr<PoolService>> PoolService::create(runtime::Loop& l
     s.stats = std::make_unique<engine::InMemoryStatsStore>();
   }
 
-  s.pools = std::make_unique<detail::PoolDirectory>(loop, cfg, s.name, s.options.peer_timeout, s.options.retries);
+  s.pools = std::make_unique<detail::PoolDirectory>(loop, cfg, s.name, s.options.peer_timeout, s.options.retries, s.node->log());
   s.remote = std::make_unique<detail::WireRemotePort>(*s.pools, s.node->log());
   s.els = std::make_unique<detail::ListenerElPort>(loop, s.node->name(), listener, s.options.peer_timeout, s.options.retries);
 

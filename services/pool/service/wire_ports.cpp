@@ -1,5 +1,9 @@
 #include "wire_ports.hpp"
 
+#include <algorithm>
+
+#include "actionpool/runtime/clock.hpp"
+
 #include "actionpool/proto/wire/listener.hpp"
 #include "actionpool/proto/wire/pool.hpp"
 #include "actionpool/proto/xml.hpp"
@@ -47,23 +51,52 @@ std::string_view notice_name(engine::RemoteNotice::Kind kind) {
 // ---- the other pools -------------------------------------------------------------------------
 
 PoolDirectory::PoolDirectory(runtime::Loop& loop, const proto::RobotConfig& config, std::string me, double timeout,
-                             int retries)
-    : loop_(loop), config_(config), me_(std::move(me)), timeout_(timeout), retries_(retries) {
+                             int retries, const runtime::Log& log)
+    : loop_(loop), config_(config), me_(std::move(me)), log_(log), timeout_(timeout), retries_(retries) {
   liveness_ = std::make_unique<runtime::Liveness>(loop);
   for (const auto& r : config_.resources) {
     if (r.name == me_ || !connectable(r.events)) continue;
     liveness_->watch(r.events, wpool::node_of(r.name));
   }
   liveness_->on_change([this](const runtime::PeerStatus& p) {
-    const std::string prefix = "pool.";
-    if (p.node.rfind(prefix, 0) != 0) return;
-    const std::string name = p.node.substr(prefix.size());
-    const bool was_down = down_.count(name) > 0;
-    const bool is_down = !p.alive && p.last_seen > 0;
-    if (is_down) down_.insert(name);
-    else down_.erase(name);
-    if (is_down && !was_down && on_down_) on_down_(name);
+    log_.info("peer", {{"node", p.node}, {"alive", p.alive}, {"stopped", p.stopped}, {"restarts", p.restarts}});
+    check();
   });
+  // The liveness table alone misses a pool killed before its first heartbeat reached us (a
+  // heartbeat sent while our subscriber was still connecting is lost): an answer counts too.
+  timer_ = loop_.call_after(0.2 * loop_.clock().time_scale(), [this] { check(); });
+}
+
+PoolDirectory::~PoolDirectory() { loop_.cancel(timer_); }
+
+void PoolDirectory::answered(const std::string& pool) { answered_[pool] = runtime::Clock::wall_now(); }
+
+void PoolDirectory::check() {
+  loop_.cancel(timer_);
+  const double now = runtime::Clock::wall_now();
+  for (const auto& r : config_.resources) {
+    if (r.name == me_) continue;
+    auto st = liveness_->peer(wpool::node_of(r.name));
+    // A restarted pool has forgotten what it ran for us, as a dead one has.
+    if (st && !st->incarnation.empty()) {
+      std::string& known = incarnations_[r.name];
+      const bool restarted = !known.empty() && known != st->incarnation;
+      known = st->incarnation;
+      if (restarted && on_down_) on_down_(r.name);
+    }
+    double last = st ? st->last_seen : 0;
+    if (auto it = answered_.find(r.name); it != answered_.end()) last = std::max(last, it->second);
+    const double interval = st && st->interval > 0 ? st->interval : 1.0;
+    const bool stopped = st && st->stopped && !st->alive;
+    const bool silent = last > 0 && now - last > 3 * interval && !(st && st->alive);
+    const bool is_down = stopped || silent;
+    const bool was_down = down_.count(r.name) > 0;
+    if (is_down == was_down) continue;
+    if (is_down) down_.insert(r.name);
+    else down_.erase(r.name);
+    if (is_down && on_down_) on_down_(r.name);
+  }
+  timer_ = loop_.call_after(0.2 * loop_.clock().time_scale(), [this] { check(); });
 }
 
 std::optional<std::string> PoolDirectory::canonical(const std::string& pool) const {
@@ -125,6 +158,7 @@ void WireRemotePort::send(const engine::RemoteRequest& request, std::function<vo
       log_.warn("remote_send_failed", {{"pool", pool_name}, {"message", e.message}});
       return accepted(e);
     }
+    pools_.answered(pool_name);
     if (kind != proto::RemoteKind::Unmonitored) outstanding_[{pool_name, r.value().action}] = origin;
     accepted(r.value().action);
   });
@@ -153,6 +187,7 @@ void WireRemotePort::notify(const engine::RemoteNotice& notice) {
   msg.remote_action = notice.remote_action;
   if (notice.error) msg.error = wire::ErrorInfo::from(*notice.error);
   c->call<wpool::RemoteNotice>(msg, [this, name = *to](proto::Result<wire::Empty> r) {
+    if (r.ok()) pools_.answered(name);
     if (!r.ok()) log_.warn("remote_notice_failed", {{"pool", name}, {"message", r.error().message}});
   });
 }

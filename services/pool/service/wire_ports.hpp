@@ -24,11 +24,16 @@ namespace actionpool::pool::detail {
 // Clients to the robot's other pools, by canonical Resource name (aliases resolved).
 class PoolDirectory {
  public:
-  PoolDirectory(runtime::Loop& loop, const proto::RobotConfig& config, std::string me, double timeout, int retries);
+  PoolDirectory(runtime::Loop& loop, const proto::RobotConfig& config, std::string me, double timeout, int retries,
+                const runtime::Log& log);
   // Canonical name of a pool named by its Resource or an alias; nullopt if the robot has none.
   std::optional<std::string> canonical(const std::string& pool) const;
   runtime::Client* client(const std::string& canonical_pool);
-  bool down(const std::string& canonical_pool) const;   // it was heard and has gone silent
+  // Down: it was heard (a heartbeat, or an answer to us) and has been silent for 3 of its
+  // heartbeat intervals since, or it announced a clean stop.
+  bool down(const std::string& canonical_pool) const;
+  void answered(const std::string& canonical_pool);  // a reply from it: it was alive just now
+  ~PoolDirectory();
   void on_down(std::function<void(const std::string&)> fn) { on_down_ = std::move(fn); }
   const std::string& me() const { return me_; }
 
@@ -36,11 +41,16 @@ class PoolDirectory {
   runtime::Loop& loop_;
   const proto::RobotConfig& config_;
   std::string me_;
+  const runtime::Log& log_;
   double timeout_;
   int retries_;
   std::map<std::string, std::unique_ptr<runtime::Client>> clients_;
   std::unique_ptr<runtime::Liveness> liveness_;
   std::set<std::string> down_;
+  std::map<std::string, double> answered_;
+  std::map<std::string, std::string> incarnations_;  // wall time of its last reply to us
+  hal::EventLoop::TimerId timer_ = 0;
+  void check();
   std::function<void(const std::string&)> on_down_;
 };
 
