@@ -6,6 +6,8 @@
 // this branch), then moves it away so the EL re-arms, n times.
 //   reaction p50_ms=<x> p99_ms=<y> n=<n>                 ack of the write -> apply_response at the pool
 //   reaction_from_write p50_ms=<x> p99_ms=<y> n=<n>      the write sent -> apply_response at the pool
+//   reaction_from_event p50_ms=<x> p99_ms=<y> n=<n>      the wm.object.updated event here -> apply_response
+//                                                        (the listener's own share: receive, evaluate, send)
 //   wm_update_ack p50_ms=<x> p99_ms=<y> n=<n>            the write sent -> its ack (a durable commit)
 // and the histogram of the first. The worldmodel publishes a change before it acknowledges the
 // write, so the decision can arrive before the ack: those samples count as 0 ms (and are counted).
@@ -64,6 +66,17 @@ class LatestValues final : public runtime::Replica {
   std::exit(1);
 }
 
+// When this process saw the world model's change event that moved the human close.
+class ChangeTimes final : public runtime::Replica {
+ public:
+  actionpool::proto::Status load(const wire::Json&) override { return {}; }
+  void apply(const runtime::ReceivedEvent& e) override {
+    auto c = wire::decode<wm::ObjectChange>(e.event.body);
+    if (c.ok() && c->object && c->object->place.x < 1) close = steady_ms();
+  }
+  std::optional<double> close;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -107,6 +120,10 @@ int main(int argc, char** argv) {
   so.stream = std::string(lw::kStream);
   LatestValues values;
   runtime::Subscription sub(loop, so, values);
+  so.events = worldmodel.endpoints().events;
+  so.stream = std::string(wm::kStream);
+  ChangeTimes changes;
+  runtime::Subscription wm_sub(loop, so, changes);
 
   wm::ObjectRecord human;
   human.name = "bench_human";
@@ -137,11 +154,12 @@ int main(int argc, char** argv) {
   });
   if (!run_until(loop, [&] { return ok && values.last && *values.last == 3.0; }, 30)) die("the EL never evaluated");
 
-  std::vector<double> from_ack, from_write, ack;
+  std::vector<double> from_ack, from_write, from_event, ack;
   int early = 0;
   for (int i = 0; i < n; ++i) {
     // Close: the EL fires.
     arrived.reset();
+    changes.close.reset();
     std::optional<double> acked;
     human.place.x = 0.5;
     const double sent = steady_ms();
@@ -149,7 +167,8 @@ int main(int argc, char** argv) {
       if (!r.ok()) die(r.error().message);
       acked = steady_ms();
     });
-    if (!run_until(loop, [&] { return acked && arrived; }, 10)) die("no decision at the pool within 10 s");
+    if (!run_until(loop, [&] { return acked && arrived && changes.close; }, 10)) die("no decision at the pool within 10 s");
+    from_event.push_back(*arrived - *changes.close);
     ack.push_back(*acked - sent);
     from_write.push_back(*arrived - sent);
     if (*arrived < *acked) ++early;
@@ -167,6 +186,7 @@ int main(int argc, char** argv) {
 
   print("reaction", from_ack);
   print("reaction_from_write", from_write);
+  print("reaction_from_event", from_event);
   print("wm_update_ack", ack);
   std::printf("reaction_decisions_before_ack count=%d of n=%d\n", early, n);
   std::printf("reaction histogram (ack -> apply_response at the pool):\n");

@@ -44,6 +44,7 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
   perception::WorldModelSink batch_sink;    // wm.observe, durable = false
   perception::WorldModelSink durable_sink;  // wm.observe, durable = true
   std::uint64_t published = 0;
+  const Object* just_written = nullptr;  // during publish_changes after a write: no second read of it
   std::atomic<bool> stop{false};
   std::atomic<bool> wake_posted{false};
   std::thread feed_thread;
@@ -66,7 +67,8 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
       node.set_sequence(wm::kStream, static_cast<std::uint64_t>(c.seq - 1));  // pruned: subscribers see the gap
     wm::ObjectChange body{c.object, c.version, std::nullopt};
     if (c.kind != ChangeKind::Deleted) {
-      if (auto o = model.get(c.object); o.ok()) body.object = to_record(o.value());
+      if (just_written && just_written->id == c.object && just_written->version == c.version) body.object = to_record(*just_written);
+      else if (auto o = model.get(c.object); o.ok()) body.object = to_record(o.value());
     }
     switch (c.kind) {
       case ChangeKind::Created: node.publish(wm::kStream, wm::Created{body}); break;
@@ -132,8 +134,10 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
 
   // ---- handlers -----------------------------------------------------------------------------
   template <class T>
-  proto::Result<T> wrote(proto::Result<T> r) {
+  proto::Result<T> wrote(proto::Result<T> r, const Object* written = nullptr) {
+    just_written = written;
     publish_changes();  // the write's events leave before its acknowledgement
+    just_written = nullptr;
     return r;
   }
 
@@ -169,7 +173,7 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
     node.handle<wm::Create>([this](const wm::Create& q, runtime::RequestContext&) -> proto::Result<wm::ObjectRecord> {
       auto o = model.create(from_record(q.object));
       if (!o.ok()) return named(o.error());
-      return wrote<wm::ObjectRecord>(to_record(o.value()));
+      return wrote<wm::ObjectRecord>(to_record(o.value()), &o.value());
     });
 
     node.handle<wm::Update>([this](const wm::Update& q, runtime::RequestContext&) -> proto::Result<wm::ObjectRecord> {
@@ -186,7 +190,7 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
       }
       auto o = model.update(q.object.id, [&](Object& stored) { service::assign(stored, q.object); });
       if (!o.ok()) return wrote<wm::ObjectRecord>(named(o.error()));
-      return wrote<wm::ObjectRecord>(to_record(o.value()));
+      return wrote<wm::ObjectRecord>(to_record(o.value()), &o.value());
     });
 
     node.handle<wm::Delete>([this](const wm::Delete& q, runtime::RequestContext&) -> proto::Result<proto::wire::Empty> {
@@ -198,7 +202,7 @@ struct WorldModelService::Impl : std::enable_shared_from_this<Impl> {
     node.handle<wm::Reparent>([this](const wm::Reparent& q, runtime::RequestContext&) -> proto::Result<wm::ObjectRecord> {
       auto o = model.reparent(q.id, q.parent, q.keep_world_pose);
       if (!o.ok()) return named(o.error());
-      return wrote<wm::ObjectRecord>(to_record(o.value()));
+      return wrote<wm::ObjectRecord>(to_record(o.value()), &o.value());
     });
 
     node.handle<wm::SetPicture>([this](const wm::SetPicture& q, runtime::RequestContext& ctx)
