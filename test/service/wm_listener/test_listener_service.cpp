@@ -5,6 +5,7 @@
 // bound evaluations; time-driven kinds; ELs from the library; thresholds; bad input changes nothing.
 #include <doctest/doctest.h>
 
+#include <csignal>
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -437,4 +438,31 @@ TEST_CASE("malformed, oversized, unknown-type, wrong-version and refused message
          ErrorCode::InvalidArgument);
   CHECK(state() == before);
   CHECK(s.list().size() == 1);
+}
+
+TEST_CASE("the world model killed and restarted: the listener re-syncs its replica and its ELs fire again") {
+  Stack s;
+  REQUIRE(run_until(s.loop, [&] { return s.sub.synced(); }));
+  const lw::ElKey key{"base", 3, 1};
+  REQUIRE(s.call(s.el, lw::StartEl{key, 7, spec("human_too_close", 1.0, TriggerType::Below), ""}).ok());
+  auto human = s.put(at(0, "walker", "human", 3, 0));
+  CHECK(s.settle(key, 3.0));
+
+  s.worldmodel.process().signal(SIGKILL);
+  REQUIRE(s.worldmodel.process().wait(10).has_value());
+  // While it is down, a write times out (never hangs) ...
+  runtime::ClientOptions quick = client_to(s.robot.at("worldmodel").requests);
+  quick.timeout = 0.2;
+  runtime::Client impatient(s.loop, quick);
+  auto down = s.call(impatient, wm::Get{1});
+  REQUIRE_FALSE(down.ok());
+  CHECK(down.error().code == ErrorCode::Timeout);
+  // ... and the listener keeps its last world, its EL still running.
+  CHECK(s.list().size() == 1);
+
+  Service again("actionpool-worldmodel", s.robot, {{"DATABASE_URL", s.db.url()}});
+  human.place.x = 0.5;
+  s.put(human);  // the same client reconnects to the same ipc endpoint
+  REQUIRE(run_until(s.loop, [&] { return s.peers.responses.size() == 1; }, 20));
+  CHECK(s.peers.responses[0].el == pw::ElSource{3, 7, 1});
 }
