@@ -5,6 +5,8 @@
 // listener's EL demands its agents from the real perception service and releases them.
 #include <doctest/doctest.h>
 
+#include <cstring>
+
 #include "actionpool/proto/wire/hal.hpp"
 #include "actionpool/proto/wire/listener.hpp"
 #include "actionpool/proto/wire/perception.hpp"
@@ -15,6 +17,7 @@
 #include "kv_service.hpp"
 #include "pg_cluster.hpp"
 #include "stack.hpp"
+#include "synthetic_world.hpp"
 
 namespace wire = actionpool::proto::wire;
 namespace wm = actionpool::proto::wire::wm;
@@ -45,6 +48,9 @@ struct FakeHal {
   std::vector<hw::StreamCamera> camera_requests;
   hw::PoseEstimate pose;
   runtime::Loop& loop;
+  std::optional<synth::Walker> walker;  // when set: laser scans of it every 0.1 s
+  std::mt19937 rng{4};
+  int scans = 0;
   FakeHal(runtime::Loop& l, const TestRobot& robot) : loop(l) {
     runtime::NodeOptions o;
     o.name = "hal";
@@ -61,6 +67,29 @@ struct FakeHal {
     pose.pose = {1.5, -0.5, 0.3};
     for (int i = 0; i < 3; ++i) pose.covariance[static_cast<std::size_t>(i * 4)] = 0.01;
     tick();
+    scan_tick();
+  }
+  void scan_tick() {
+    if (walker) {
+      synth::Scene scene;
+      scene.walls = synth::room(8, 6);
+      const double t = loop.now();
+      for (const auto& leg : walker->legs(t)) scene.circles.push_back(leg);
+      const auto scan = synth::cast(scene, {pose.pose.x, pose.pose.y, pose.pose.theta}, t, rng);
+      hw::LaserScan body;
+      body.stamp = scan.stamp;
+      body.angle_min = scan.angle_min;
+      body.angle_increment = scan.angle_increment;
+      body.range_min = scan.range_min;
+      body.range_max = scan.range_max;
+      body.count = scan.ranges.size();
+      body.robot_pose = pose.pose;
+      runtime::Frame ranges(scan.ranges.size() * sizeof(float));
+      std::memcpy(ranges.data(), scan.ranges.data(), ranges.size());
+      node->publish(hw::kLaserStream, body, {std::move(ranges)});
+      ++scans;
+    }
+    loop.call_after(0.1, [this] { scan_tick(); });
   }
   void tick() {
     pose.stamp = loop.now();
@@ -200,4 +229,44 @@ TEST_CASE("a listener's EL demands its agents from the perception service and re
   REQUIRE(run_until(s.loop, [&] {
     return s.agent("laser_human_detector").state == "stopped" && s.agent("pose_forwarder").state == "stopped";
   }));
+}
+
+TEST_CASE("a human walks by: hal's laser scans -> perception -> worldmodel -> listener -> the pool's apply_response") {
+  Stack s;
+  // A pool stand-in that records the EL's decision.
+  std::vector<actionpool::proto::wire::pool::ApplyResponse> decisions;
+  runtime::NodeOptions po;
+  po.name = "pool.base";
+  po.requests = s.robot.at("pool.base").requests;
+  po.heartbeat_interval = 0;
+  auto pool = runtime::Node::create(s.loop, po);
+  REQUIRE(pool.ok());
+  pool.value()->handle<actionpool::proto::wire::pool::ApplyResponse>(
+      [&](const actionpool::proto::wire::pool::ApplyResponse& r, runtime::RequestContext&) -> actionpool::proto::Result<wire::Empty> {
+        decisions.push_back(r);
+        return wire::Empty{};
+      });
+  s.hal.pose.pose = {0.5, 3.0, 0.0};
+  s.hal.walker = synth::Walker{{2.0, 0.5}, {2.0, 5.5}, 1.0, 0.0};
+  Service listener("actionpool-listener", s.robot);
+  runtime::Client el(s.loop, client_to(listener.endpoints().requests));
+  lw::ElSpec spec;
+  spec.kind = "human_too_close";
+  spec.threshold = 2.0;
+  spec.type = actionpool::proto::TriggerType::Below;
+  actionpool::proto::wire::pool::ResponseCommand pause;
+  pause.command = "pauseTask";
+  pause.task = 3;
+  spec.responses = {pause};
+  // The EL demands the laser human detector and the pose forwarder itself; nobody else does.
+  REQUIRE(s.call(el, lw::StartEl{{"base", 3, 1}, 7, spec, ""}).ok());
+  REQUIRE(run_until(s.loop, [&] { return !decisions.empty(); }, 40));
+  CHECK(decisions[0].response.command == "pauseTask");
+  CHECK(decisions[0].el == actionpool::proto::wire::pool::ElSource{3, 7, 1});
+  auto humans = s.call(s.wm, wm::List{std::string("human"), std::nullopt, std::nullopt});
+  REQUIRE(humans.ok());
+  REQUIRE_FALSE(humans->objects.empty());
+  CHECK(humans->objects[0].name.rfind("laser_humans/", 0) == 0);
+  CHECK(std::abs(humans->objects[0].place.x - 2.0) < 0.3);
+  MESSAGE("decision after " << s.hal.scans << " scans");
 }
