@@ -49,6 +49,7 @@ struct FakeHal {
   hw::PoseEstimate pose;
   runtime::Loop& loop;
   std::optional<synth::Walker> walker;  // when set: laser scans of it every 0.1 s
+  bool broken_scans = false;            // scans with angle_increment 0
   std::mt19937 rng{4};
   int scans = 0;
   FakeHal(runtime::Loop& l, const TestRobot& robot) : loop(l) {
@@ -79,7 +80,7 @@ struct FakeHal {
       hw::LaserScan body;
       body.stamp = scan.stamp;
       body.angle_min = scan.angle_min;
-      body.angle_increment = scan.angle_increment;
+      body.angle_increment = broken_scans ? 0.0 : scan.angle_increment;
       body.range_min = scan.range_min;
       body.range_max = scan.range_max;
       body.count = scan.ranges.size();
@@ -269,4 +270,23 @@ TEST_CASE("a human walks by: hal's laser scans -> perception -> worldmodel -> li
   CHECK(humans->objects[0].name.rfind("laser_humans/", 0) == 0);
   CHECK(std::abs(humans->objects[0].place.x - 2.0) < 0.3);
   MESSAGE("decision after " << s.hal.scans << " scans");
+}
+
+TEST_CASE("an agent whose step fails is reported on perception.agent.error, with the error, and keeps its demand") {
+  Stack s;
+  REQUIRE(run_until(s.loop, [&] { return s.sub.synced(); }));
+  s.hal.broken_scans = true;
+  s.hal.walker = synth::Walker{{2.0, 0.5}, {2.0, 5.5}, 1.0, 0.0};
+  REQUIRE(s.call(s.pc, perw::Demand{"laser_human_detector", "Action pool.base/5"}).ok());
+  REQUIRE(run_until(s.loop, [&] {
+    return std::any_of(s.events.events.begin(), s.events.events.end(),
+                       [](const auto& e) { return e.first == "perception.agent.error"; });
+  }, 20));
+  const auto failed = std::find_if(s.events.events.begin(), s.events.events.end(),
+                                   [](const auto& e) { return e.first == "perception.agent.error"; });
+  REQUIRE(failed->second.last_error.has_value());
+  CHECK(failed->second.last_error->message.find("angle_increment") != std::string::npos);
+  const auto a = s.agent("laser_human_detector");
+  CHECK(a.state == "running");
+  CHECK(a.demands.count("Action pool.base/5") == 1);
 }
