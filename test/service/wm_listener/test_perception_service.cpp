@@ -5,7 +5,9 @@
 // listener's EL demands its agents from the real perception service and releases them.
 #include <doctest/doctest.h>
 
+#include <csignal>
 #include <cstring>
+#include <sys/wait.h>
 
 #include "actionpool/proto/wire/hal.hpp"
 #include "actionpool/proto/wire/listener.hpp"
@@ -289,4 +291,16 @@ TEST_CASE("an agent whose step fails is reported on perception.agent.error, with
   const auto a = s.agent("laser_human_detector");
   CHECK(a.state == "running");
   CHECK(a.demands.count("Action pool.base/5") == 1);
+}
+
+TEST_CASE("SIGTERM stops worldmodel, listener and perception cleanly and promptly") {
+  Stack s;
+  Service listener("actionpool-listener", s.robot);
+  for (auto* svc : {&s.worldmodel, &s.perception, &listener}) svc->process().signal(SIGTERM);
+  for (auto* svc : {&s.worldmodel, &s.perception, &listener}) {
+    auto status = svc->process().wait(5);
+    REQUIRE_MESSAGE(status.has_value(), svc->node() << " still runs 5 s after SIGTERM");
+    CHECK(WIFEXITED(*status));
+    CHECK(WEXITSTATUS(*status) == 0);
+  }
 }
