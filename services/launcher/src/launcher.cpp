@@ -226,7 +226,7 @@ struct Launcher::Impl {
     c.restart_timer = 0;
     int pipe_fds[2];
     if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
-      log.error("service.spawn_failed", {{"service", c.spec.node}, {"error", "pipe2"}});
+      log.error("service.spawn_failed", {{"node", c.spec.node}, {"error", "pipe2"}});
       return;
     }
     const fs::path log_file = opt.run_dir / (c.spec.node + ".log");
@@ -256,7 +256,7 @@ struct Launcher::Impl {
     if (log_fd >= 0) ::close(log_fd);
     if (pid < 0) {
       ::close(pipe_fds[0]);
-      log.error("service.spawn_failed", {{"service", c.spec.node}, {"error", std::strerror(errno)}});
+      log.error("service.spawn_failed", {{"node", c.spec.node}, {"error", std::strerror(errno)}});
       schedule_restart(c, "fork failed");
       return;
     }
@@ -272,13 +272,13 @@ struct Launcher::Impl {
     auto& s = state_of(c);
     s.pid = pid;
     s.state = "starting";
-    log.info("service.start", {{"service", c.spec.node}, {"pid", pid}, {"executable", c.spec.executable.string()},
+    log.info("service.start", {{"node", c.spec.node}, {"pid", pid}, {"executable", c.spec.executable.string()},
                                {"log", log_file.string()}});
     const std::string node = c.spec.node;
     c.ready_timer = after_wall(opt.ready_timeout, [this, &c, pid] {
       c.ready_timer = 0;
       if (c.pid != pid || c.up || stopping) return;
-      log.error("service.not_ready", {{"service", c.spec.node}, {"pid", pid}, {"seconds", opt.ready_timeout},
+      log.error("service.not_ready", {{"node", c.spec.node}, {"pid", pid}, {"seconds", opt.ready_timeout},
                                       {"ready_line", c.ready}});
       line(c.spec.node + ": " + (c.ready ? "no heartbeat" : "no ready line") + " within " + fmt_seconds(opt.ready_timeout) +
            ", killing it (see " + (opt.run_dir / (c.spec.node + ".log")).string() + ")");
@@ -309,13 +309,13 @@ struct Launcher::Impl {
       const std::string text = c.buffer.substr(0, nl);
       c.buffer.erase(0, nl + 1);
       if (text.rfind("ready ", 0) == 0 && !c.ready) on_ready(c, text);
-      else log.info("service.stdout", {{"service", c.spec.node}, {"line", text}});
+      else log.info("service.stdout", {{"node", c.spec.node}, {"line", text}});
     }
   }
 
   void on_ready(Child& c, const std::string& text) {
     c.ready = true;
-    log.info("service.ready", {{"service", c.spec.node}, {"pid", c.pid}, {"line", text}});
+    log.info("service.ready", {{"node", c.spec.node}, {"pid", c.pid}, {"line", text}});
     const auto& ep = robot.nodes.at(c.spec.node);
     if (ep.events.empty() || ep.events.rfind("http", 0) == 0) return mark_up(c);
     if (!c.liveness_watched) {
@@ -333,7 +333,7 @@ struct Launcher::Impl {
       auto& s = state_of(*c);
       s.state = "silent";
       save();
-      log.warn("service.silent", {{"service", c->spec.node}, {"pid", c->pid}});
+      log.warn("service.silent", {{"node", c->spec.node}, {"pid", c->pid}});
       line(c->spec.node + ": no heartbeat (pid " + std::to_string(c->pid) + " still running)");
     } else if (p.alive && c->up && p.pid == c->pid && state_of(*c).state == "silent") {
       state_of(*c).state = "up";
@@ -353,7 +353,7 @@ struct Launcher::Impl {
     std::snprintf(text, sizeof text, "%-11s up  pid %-7d %s%s", c.spec.node.c_str(), static_cast<int>(c.pid),
                   s.requests.c_str(), s.restarts ? (" (restart " + std::to_string(s.restarts) + ")").c_str() : "");
     line(text);
-    log.info("service.up", {{"service", c.spec.node}, {"pid", c.pid}, {"restarts", s.restarts},
+    log.info("service.up", {{"node", c.spec.node}, {"pid", c.pid}, {"restarts", s.restarts},
                             {"seconds", runtime::Clock::wall_now() - c.started}});
     if (!announced_all_up && std::all_of(children.begin(), children.end(), [](const auto& x) { return x->up; })) {
       announced_all_up = true;
@@ -427,7 +427,7 @@ struct Launcher::Impl {
     s.pid = 0;
     s.last_exit = why;
     const double ran = runtime::Clock::wall_now() - c.started;
-    log.warn("service.exited", {{"service", c.spec.node}, {"pid", pid}, {"why", why}, {"ran_s", ran}});
+    log.warn("service.exited", {{"node", c.spec.node}, {"pid", pid}, {"why", why}, {"ran_s", ran}});
     if (ran >= opt.stable_after) c.crashes = 0;
     schedule_restart(c, why + " after " + fmt_seconds(ran));
   }
@@ -440,7 +440,7 @@ struct Launcher::Impl {
     s.state = "restarting";
     save();
     line(c.spec.node + ": " + why + "; restart " + std::to_string(s.restarts) + " in " + fmt_seconds(delay));
-    log.warn("service.restart_scheduled", {{"service", c.spec.node}, {"why", why}, {"delay_s", delay},
+    log.warn("service.restart_scheduled", {{"node", c.spec.node}, {"why", why}, {"delay_s", delay},
                                            {"restart", s.restarts}, {"consecutive", c.crashes}});
     c.restart_timer = after_wall(delay, [this, &c] {
       if (!stopping) spawn(c);
@@ -468,7 +468,7 @@ struct Launcher::Impl {
         if (c->pid <= 0) continue;
         int st = 0;
         if (::waitpid(c->pid, &st, WNOHANG) == c->pid) {
-          log.info("service.stopped", {{"service", c->spec.node}, {"pid", c->pid}, {"why", describe_exit(st)}});
+          log.info("service.stopped", {{"node", c->spec.node}, {"pid", c->pid}, {"why", describe_exit(st)}});
           ::kill(-c->pid, SIGKILL);
           state_of(*c).state = "stopped";
           c->pid = 0;
@@ -480,7 +480,7 @@ struct Launcher::Impl {
       if (runtime::Clock::wall_now() >= deadline) {
         for (auto& c : children) {
           if (c->pid <= 0) continue;
-          log.warn("service.killed", {{"service", c->spec.node}, {"pid", c->pid}, {"after_s", opt.stop_timeout}});
+          log.warn("service.killed", {{"node", c->spec.node}, {"pid", c->pid}, {"after_s", opt.stop_timeout}});
           line(c->spec.node + ": did not stop within " + fmt_seconds(opt.stop_timeout) + ", killed");
           ::kill(-c->pid, SIGKILL);
           int st = 0;
@@ -496,16 +496,20 @@ struct Launcher::Impl {
     for (auto& c : children) close_output(*c);
     task_clients.clear();
     liveness.reset();
-    if (db_started) {
-      const std::string script = quote((opt.source_dir / "db" / "cluster.sh").string());
-      (void)shell("bash " + script + " stop " + quote(db_dir.string()) + " >/dev/null 2>&1");
-    }
     std::error_code ec;
     fs::remove(state_file(opt.run_dir), ec);
     const double took = runtime::Clock::wall_now() - t0;
     log.info("stack.stopped", {{"seconds", took}, {"killed", killed}});
     line("stopped " + std::to_string(children.size()) + " services in " + fmt_seconds(took) +
          (killed ? " (" + std::to_string(killed) + " killed)" : std::string()));
+    if (db_started) {
+      // Its fast shutdown is asked for now; the launcher does not wait for the server to finish
+      // (pg_ctl's wait alone can take seconds on a loaded machine).
+      const std::string script = quote((opt.source_dir / "db" / "cluster.sh").string());
+      (void)shell("setsid bash " + script + " stop " + quote(db_dir.string()) + " >/dev/null 2>&1 &");
+      line("database    stopping (" + db_dir.string() + ")");
+      log.info("database.stopping", {{"dir", db_dir.string()}});
+    }
   }
 };
 
