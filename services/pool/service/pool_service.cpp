@@ -51,7 +51,7 @@ wpool::TaskInfo to_wire(const engine::TaskInfo& t) {
   w.status = std::string(engine::to_string(t.status));
   w.priority = t.priority;
   w.focused = t.focused;
-  w.set = t.set;
+  w.set = std::max(0, t.set);  // a single Action's placeholder Task has no tPlan set (-1)
   w.cycles = t.cycles;
   w.actions = t.actions;
   for (int e : t.els) w.els.push_back(e);

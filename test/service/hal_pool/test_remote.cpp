@@ -174,6 +174,8 @@ TEST_CASE("AddRemoteAction and WaitRemote: an aPlan sends an Action to another p
   REQUIRE(loop_until(p.loop, [&] {
     return p.events["base"].count("completed", "Delegate") + p.events["base"].count("failed", "Delegate") > 0;
   }, 60));
+  for (const auto& e : p.events["base"].events)
+    if (e.kind == "failed" && e.error) FAIL_CHECK("Delegate failed: " << e.error->message << " [" << e.error->source << "]");
   CHECK(p.events["base"].count("completed", "Delegate") == 1);
   CHECK(p.events["ptu"].count("completed", "Look") == 1);
   CHECK(p.events["base"].time_of("completed", "Delegate") >= p.events["ptu"].time_of("completed", "Look"));
