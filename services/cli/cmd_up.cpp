@@ -116,6 +116,8 @@ int up(std::span<const std::string> args, std::ostream& out, std::ostream& err) 
              "  " + self + " listeners                the Event Listeners the running Actions started",
              "  " + self + " world list               the world model's objects",
              "  " + self + " events                   a live tail of everything that happens",
+             "  the REST API: the gateway's address is on its line above; every change needs",
+             "  -H \"Authorization: Bearer $(cat " + (o.run_dir / "token").string() + ")\"  (services/gateway/README.md)",
              "Ctrl-C stops the robot."});
   return launcher::run_up(o, out, err);
 }

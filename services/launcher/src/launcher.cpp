@@ -190,7 +190,7 @@ struct Launcher::Impl {
     char scale[32];
     std::snprintf(scale, sizeof scale, "%g", state.time_scale);
     line("robot       " + state.robot + " (" + state.robot_file + "), time scale " + scale);
-    line("run dir     " + state.run_dir + " (state.json, robot.xml, <service>.log)");
+    line("run dir     " + state.run_dir + " (state.json, robot.xml, <service>.log, token)");
     if (auto db = start_database(); !db.ok()) return db;
 
     std::vector<std::string> missing;
@@ -233,6 +233,12 @@ struct Launcher::Impl {
     const int log_fd = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     std::vector<std::string> args{c.spec.executable.string(), "--robot", robot.file.string()};
     args.insert(args.end(), c.spec.args.begin(), c.spec.args.end());
+    // The gateway's bearer token lives in the run dir (0600, made by the gateway on first start),
+    // so every mutation over REST needs it and a restarted gateway keeps the same one.
+    if (c.spec.node == "gateway") {
+      args.push_back("--token-file");
+      args.push_back((opt.run_dir / "token").string());
+    }
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
