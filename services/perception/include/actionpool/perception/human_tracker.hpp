@@ -25,7 +25,7 @@ namespace actionpool::perception {
 struct HumanTrackerParams {
   // Geometry heuristics.
   double max_leg_spacing = 0.6;     // [m] centre to centre
-  double min_human_distance = 0.35; // [m] two tracks closer than this are one human (shoulder to
+  double min_human_distance = 0.45; // [m] two tracks closer than this are one human (shoulder to
                                     // shoulder two people are 0.45-0.5 m apart: keep below that)
   double max_speed = 2.0;           // [m/s] a human's top walking speed
   double max_leg_speed = 4.5;       // [m/s] a swinging leg moves faster than the body
